@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.22)
+project(pdtrack VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the physics and the evaluation are meant to be measured.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PDTRACK_BUILD_RUNNER "Build the headless pdtrack command" ON)
+option(PDTRACK_BUILD_TESTS "Build the test suite" ON)
+option(PDTRACK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+set(PDTRACK_BUILD_SANDBOX "AUTO" CACHE STRING "Build the GLFW/OpenGL sandbox: ON, OFF or AUTO (when GLFW is found)")
+option(PDTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(PDTRACK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(plugin)
+if(PDTRACK_BUILD_RUNNER)
+  add_subdirectory(runner)
+endif()
+
+if(PDTRACK_BUILD_SANDBOX STREQUAL "AUTO")
+  find_package(glfw3 CONFIG QUIET)
+  if(glfw3_FOUND)
+    set(_pdtrack_sandbox ON)
+  else()
+    set(_pdtrack_sandbox OFF)
+    message(STATUS "pdtrack: GLFW not found, the sandbox is not built")
+  endif()
+else()
+  set(_pdtrack_sandbox ${PDTRACK_BUILD_SANDBOX})
+endif()
+if(_pdtrack_sandbox AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sandbox/CMakeLists.txt)
+  add_subdirectory(sandbox)
+endif()
+
+if(PDTRACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PDTRACK_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

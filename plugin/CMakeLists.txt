@@ -1,0 +1,31 @@
+# The pdtrack library: no window, no GL. Depends on Bullet (double), GLM and
+# header-only nlohmann-json.
+file(GLOB PDTRACK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pdtrack ${PDTRACK_SOURCES})
+add_library(pdtrack::pdtrack ALIAS pdtrack)
+target_include_directories(pdtrack PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(pdtrack PUBLIC cxx_std_20)
+target_compile_options(pdtrack PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(pdtrack PUBLIC PkgConfig::BULLET glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(pdtrack PRIVATE PDTRACK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+set_target_properties(pdtrack PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME pdtrack)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS pdtrack EXPORT pdtrackTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/pdtrack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pdtrack)
+install(EXPORT pdtrackTargets NAMESPACE pdtrack:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdtrack)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/pdtrackConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pdtrackConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdtrack
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pdtrackConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pdtrackConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pdtrackConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdtrack)

@@ -1,0 +1,68 @@
+#pragma once
+// A Model as a double-precision Bullet btMultiBody (../shared/docs/bullet-notes.md):
+// floating base = the root, one spherical link per other body, each link's
+// frame at its centre of mass with the body's axes (inertia diagonal).
+//
+// All conversions between our generalised coordinates (state.hpp: root origin,
+// world-frame root velocity) and Bullet's (base centre of mass, spatial
+// conventions) live here and nowhere else.
+#include <memory>
+#include <span>
+
+#include "pdtrack/kinematics.hpp"
+#include "pdtrack/state.hpp"
+
+class btMultiBody;
+class btMultiBodyDynamicsWorld;
+
+namespace pdtrack {
+
+class BulletCharacter {
+ public:
+  // Builds the btMultiBody (not yet in any world). No damping, no velocity
+  // clamp that motion can reach, gyroscopic term on.
+  explicit BulletCharacter(const Model& model);
+  ~BulletCharacter();
+  BulletCharacter(const BulletCharacter&) = delete;
+  BulletCharacter& operator=(const BulletCharacter&) = delete;
+
+  const Model& model() const { return model_; }
+  btMultiBody& multibody() { return *body_; }
+
+  // Adding to a world; the character must be removed before the world dies.
+  void add_to(btMultiBodyDynamicsWorld& world);
+  void remove_from(btMultiBodyDynamicsWorld& world);
+
+  // Writes the configuration and velocity into Bullet (and refreshes its caches).
+  void set_state(const State& state);
+  // Reads the current configuration and generalised velocity back.
+  void read_state(State& state) const;
+  // World poses of every body at its joint origin, from Bullet's own current
+  // transforms (localFrameToWorld, never the step-old cached transforms).
+  void read_poses(std::span<BodyPose> poses) const;
+
+  // Starts a tick's forces from a clean slate: clears every force and torque
+  // on the multibody and adds gravity (the model's). Call it first in the
+  // pre-tick callback: a world that takes several internal steps per
+  // stepSimulation() call keeps forces between them, and this makes each
+  // step's forces exactly gravity plus what is added after it.
+  void begin_tick();
+
+  // Adds generalised forces for the next step (layout in state.hpp): joint
+  // torques, and the root's [moment about its origin; force] as Bullet's base
+  // torque about the COM and base force, in the world frame.
+  void add_generalized_forces(std::span<const double> tau);
+  // Adds an external force at a point (both in world coordinates) on a body.
+  void add_external_force(int body, const Vec3& force_world_n, const Vec3& point_world_m);
+
+  // Forward dynamics oracle: the generalised accelerations Bullet's
+  // articulated-body algorithm gives for the current state under `tau` and
+  // the model's gravity, in our coordinates. Leaves no forces behind.
+  void forward_dynamics(std::span<const double> tau, std::span<double> qddot);
+
+ private:
+  const Model& model_;
+  std::unique_ptr<btMultiBody> body_;
+};
+
+}  // namespace pdtrack

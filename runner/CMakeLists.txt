@@ -1,0 +1,7 @@
+find_package(CLI11 CONFIG REQUIRED)
+file(GLOB RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(pdtrack_cli ${RUNNER_SOURCES})
+set_target_properties(pdtrack_cli PROPERTIES OUTPUT_NAME pdtrack RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_options(pdtrack_cli PRIVATE -Wall -Wextra)
+target_link_libraries(pdtrack_cli PRIVATE pdtrack CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS pdtrack_cli RUNTIME DESTINATION bin)

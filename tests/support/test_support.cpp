@@ -1,0 +1,41 @@
+#include "test_support.hpp"
+
+#include "pdtrack/human_model.hpp"
+#include "pdtrack/rotation.hpp"
+
+namespace pdtrack::test {
+
+std::filesystem::path shared_dir() {
+  const std::filesystem::path p(PDTRACK_SHARED_DIR);
+  return std::filesystem::is_directory(p / "mocap") ? p : std::filesystem::path();
+}
+
+std::filesystem::path source_dir() { return std::filesystem::path(PDTRACK_SOURCE_DIR); }
+
+std::vector<double> random_vector(int n, std::mt19937_64& rng, double magnitude) {
+  std::uniform_real_distribution<double> u(-magnitude, magnitude);
+  std::vector<double> v(static_cast<size_t>(n));
+  for (double& x : v) x = u(rng);
+  return v;
+}
+
+State random_state(const Model& model, std::mt19937_64& rng, double max_angle, double max_rate) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  State s = State::zero(model);
+  s.root_position_world_m = Vec3(u(rng), u(rng), 1.0 + u(rng));
+  for (auto& q : s.rotation) {
+    Vec3 axis(u(rng), u(rng), u(rng));
+    if (glm::length(axis) < 1e-3) axis = Vec3(0, 0, 1);
+    q = quat_from_rotation_vector(glm::normalize(axis) * (max_angle * std::abs(u(rng))));
+  }
+  s.rotation[0] = quat_from_rotation_vector(Vec3(u(rng), u(rng), u(rng)) * 3.0);
+  s.velocity = random_vector(model.dof(), rng, max_rate);
+  return s;
+}
+
+Model default_human(double scale) {
+  const Subject s = default_subject();
+  return build_human_model(s, default_skeleton(s), scale);
+}
+
+}  // namespace pdtrack::test

@@ -1,0 +1,94 @@
+// Inverse dynamics against Bullet's forward dynamics, and H(q) against ID.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "pdtrack/bullet_character.hpp"
+#include "pdtrack/mass_matrix.hpp"
+#include "pdtrack/rnea.hpp"
+#include "test_support.hpp"
+
+namespace pdtrack {
+namespace {
+
+double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double m = 0;
+  for (size_t k = 0; k < a.size(); ++k) m = std::max(m, std::abs(a[k] - b[k]));
+  return m;
+}
+
+// The acceptance test: on 100+ random states and accelerations,
+// applying our torques through Bullet's articulated-body algorithm gives back
+// the desired accelerations to 1e-8.
+TEST(Dynamics, RneaTorquesReproduceAccelerationsThroughBulletForwardDynamics) {
+  for (double scale : {1.0, 1.1}) {
+    const Model model = test::default_human(scale);
+    BulletCharacter character(model);
+    RneaWorkspace ws(model);
+    std::mt19937_64 rng(12345);
+    std::vector<double> tau(static_cast<size_t>(model.dof())), qdd_bullet(tau.size());
+    double worst = 0;
+    for (int trial = 0; trial < 120; ++trial) {
+      const State s = test::random_state(model, rng);
+      const std::vector<double> qdd = test::random_vector(model.dof(), rng, 20.0);
+      rnea(model, s, qdd, ws, tau);
+      character.set_state(s);
+      character.forward_dynamics(tau, qdd_bullet);
+      worst = std::max(worst, max_abs_diff(qdd, qdd_bullet));
+    }
+    std::printf("scale %.1f: worst |qdd - qdd_bullet| = %.3g\n", scale, worst);
+    EXPECT_LT(worst, 1e-8) << "scale " << scale;
+  }
+}
+
+TEST(Dynamics, StateRoundTripsThroughBullet) {
+  const Model model = test::default_human();
+  BulletCharacter character(model);
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const State s = test::random_state(model, rng);
+    character.set_state(s);
+    State back;
+    character.read_state(back);
+    EXPECT_NEAR(glm::length(back.root_position_world_m - s.root_position_world_m), 0.0, 1e-12);
+    for (size_t i = 0; i < s.rotation.size(); ++i)
+      EXPECT_NEAR(std::abs(glm::dot(back.rotation[i], s.rotation[i])), 1.0, 1e-12) << "body " << i;
+    EXPECT_LT(max_abs_diff(back.velocity, s.velocity), 1e-12);
+  }
+}
+
+TEST(Dynamics, MassMatrixMatchesInverseDynamicsColumnByColumn) {
+  const Model model = test::default_human();
+  RneaWorkspace rws(model);
+  MassMatrixWorkspace mws(model);
+  const int n = model.dof();
+  std::mt19937_64 rng(99);
+  std::vector<double> H(static_cast<size_t>(n * n)), bias(static_cast<size_t>(n)), col(bias.size()),
+      unit(bias.size());
+  for (int trial = 0; trial < 10; ++trial) {
+    State s = test::random_state(model, rng);
+    mass_matrix(model, s, mws, H);
+    // With zero velocity, ID(q, 0, e_j) - ID(q, 0, 0) = H e_j.
+    std::fill(s.velocity.begin(), s.velocity.end(), 0.0);
+    std::fill(unit.begin(), unit.end(), 0.0);
+    rnea(model, s, unit, rws, bias);
+    double worst = 0, asym = 0;
+    for (int j = 0; j < n; ++j) {
+      unit[static_cast<size_t>(j)] = 1.0;
+      rnea(model, s, unit, rws, col);
+      unit[static_cast<size_t>(j)] = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double h = col[static_cast<size_t>(i)] - bias[static_cast<size_t>(i)];
+        worst = std::max(worst, std::abs(h - H[static_cast<size_t>(i * n + j)]));
+        asym = std::max(asym, std::abs(H[static_cast<size_t>(i * n + j)] - H[static_cast<size_t>(j * n + i)]));
+      }
+    }
+    std::printf("worst |H - ID column| = %.3g\n", worst);
+    EXPECT_LT(worst, 1e-10);
+    EXPECT_LT(asym, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace pdtrack
