@@ -1,0 +1,31 @@
+#pragma once
+// What every benchmark shares: the default 57-DOF human and a fixed-seed pool
+// of realistic states, so that ours and Pinocchio (bench/pinocchio/) time the
+// very same inputs.
+#include <cstdint>
+#include <vector>
+
+#include "pdtrack/model.hpp"
+#include "pdtrack/state.hpp"
+
+namespace pdtrack::bench {
+
+// The default subject's 18-body human at scale 1, as the tests build it.
+Model default_human();
+
+// One input of inverse dynamics: a state and a desired acceleration.
+struct DynamicsInput {
+  State state;
+  std::vector<double> qddot;  // Model::dof() entries, layout of state.hpp
+};
+
+// `count` inputs from a fixed seed: every joint within 0.8 rad of the rest
+// pose, joint rates up to 4 rad/s, root rates up to 2 rad/s and 2 m/s,
+// accelerations up to 20 (rad or m)/s^2: the range motion capture tracking sees.
+std::vector<DynamicsInput> realistic_inputs(const Model& model, int count, std::uint64_t seed = 20240607);
+
+// A power of two, so that cycling through the pool is a mask; small enough
+// (256 x ~1 KiB) to stay in L2 like one character's data in a game tick.
+inline constexpr int pool_size = 256;
+
+}  // namespace pdtrack::bench
