@@ -5,7 +5,7 @@ include(GoogleTest)
 # message when it is absent.
 get_filename_component(PDTRACK_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
 
-add_library(pdtrack_test_support STATIC support/test_support.cpp)
+add_library(pdtrack_test_support STATIC support/test_support.cpp support/synthetic_motion.cpp)
 target_include_directories(pdtrack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(pdtrack_test_support PUBLIC pdtrack GTest::gtest)
 target_compile_definitions(pdtrack_test_support PUBLIC

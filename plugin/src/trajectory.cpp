@@ -26,6 +26,7 @@ Trajectory::Trajectory(const Model& model, std::vector<State> configurations, do
   if (n < 3) throw std::invalid_argument("trajectory: needs at least 3 frames, got " + std::to_string(n));
   if (!(rate_hz > 0)) throw std::invalid_argument("trajectory: rate must be positive");
   const double h = step_s();
+  for (const Body& body : model.bodies()) length_m_.push_back(body.length_m);
   const auto dof = static_cast<size_t>(dof_);
   for (auto& s : states_) {
     if (s.rotation.size() != static_cast<size_t>(body_count_))

@@ -51,6 +51,8 @@ class Trajectory {
 
   // Frame n in [0, frame_count()).
   TrajectorySample sample(int n) const;
+  // d_i of the model the trajectory was built on (eq. 6 uses it to place z_i).
+  double length_m(int body) const { return length_m_[static_cast<size_t>(body)]; }
   const State& state(int n) const { return states_[static_cast<size_t>(n)]; }
 
  private:
@@ -58,6 +60,7 @@ class Trajectory {
   double rate_hz_;
   Differences differences_;
   std::vector<State> states_;
+  std::vector<double> length_m_;
   std::vector<double> acceleration_;  // frame-major, dof per frame
   std::vector<BodyPose> poses_;       // frame-major, body_count per frame
   std::vector<BodyVelocity> velocities_;

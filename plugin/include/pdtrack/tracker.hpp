@@ -1,0 +1,105 @@
+#pragma once
+// The drop-in tracker: owns a Bullet character, a controller and a
+// trajectory, and tracks the motion from the physics loop's pre-tick
+// callback with no other code from the game.
+//
+//   pdtrack::PhysicsWorld world;                                   // Bullet at 100 Hz
+//   pdtrack::Tracker tracker(world, pdtrack::load_motion("data/motions/default_punch_kick.json"));
+//   tracker.set_method(pdtrack::ErrorMethod::linear_compensation);
+//   while (game_runs) world.advance(frame_seconds);                // the tracker runs every tick
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pdtrack/bullet_character.hpp"
+#include "pdtrack/controller.hpp"
+#include "pdtrack/measurement.hpp"
+#include "pdtrack/motion.hpp"
+#include "pdtrack/physics_world.hpp"
+#include "pdtrack/trajectory.hpp"
+
+namespace pdtrack {
+
+struct TrackerOptions {
+  ErrorSettings error;
+  Gains gains;
+  double scale = 1.0;                 // the simulated model's kinematic dimensions (paper: 1.0 and 1.1)
+  VelocitySource velocity = VelocitySource::backward_difference;
+  Differences differences = Differences::paper;
+  bool loop = false;                  // restart at the first frame after the last; else hold the last
+  double model_error_fraction = 0.0;  // the controller's model masses/inertias off by +-fraction
+  std::uint64_t model_error_seed = 1;
+  // Per-joint torque limit (N m; the root's force in N): 0 = off (default).
+  double torque_limit = 0.0;
+};
+
+// What the game can read about the tracker's health (docs/reliability.md).
+struct TrackerStatus {
+  long long ticks = 0;
+  int divergence_events = 0;  // ticks where a non-finite or absurd value was caught
+  std::string last_event;     // a log line describing the last one
+};
+
+class Tracker {
+ public:
+  // Adds the character to `world` and registers on its pre-tick hub. The
+  // trajectory's rate must be the world's tick rate.
+  Tracker(PhysicsWorld& world, const RetargetedMotion& motion, TrackerOptions options = {});
+  // For a game that owns its Bullet world: the hub must be installed on it
+  // (PreTickHub::install_on) and the world must step `tick_s` per internal step.
+  Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s, const RetargetedMotion& motion,
+          TrackerOptions options = {});
+  ~Tracker();
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+
+  // Live settings: take effect at the next tick, without a reset.
+  void set_method(ErrorMethod method) { options_.error.method = method; }
+  void set_beta(double beta);
+  void set_reference(ReferenceFrame frame) { options_.error.reference = frame; }
+  void set_gains(const Gains& gains) { options_.gains = gains; }
+  const TrackerOptions& options() const { return options_; }
+
+  // Puts the character on the desired configuration and velocity of `frame`.
+  void restart(int frame = 0);
+  // The trajectory frame the simulated state is at now (the next tick tracks it).
+  int frame() const { return frame_; }
+  double time_s() const { return frame_ * trajectory_->step_s(); }
+  bool finished() const { return !options_.loop && frame_ >= trajectory_->frame_count() - 1; }
+
+  const Model& simulated_model() const { return *simulated_; }
+  const Model& controller_model() const { return *controller_; }
+  const Model& trajectory_model() const { return *original_; }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  BulletCharacter& character() { return *character_; }
+  const TrackerStatus& status() const { return status_; }
+  // The last tick's measurement, torques and Linear Compensation targets.
+  const Measurement& last_measurement() const { return *measured_; }
+  std::span<const double> last_torques() const { return tau_; }
+  std::span<const CompensationTarget> compensation() const { return compensation_; }
+  // World poses of the simulated bodies now (Bullet's current transforms).
+  void read_poses(std::span<BodyPose> poses) const { character_->read_poses(poses); }
+
+ private:
+  void pre_tick(double step_s);
+  bool guard(const char* what, std::span<const double> values, double limit);
+
+  btMultiBodyDynamicsWorld& world_;
+  PreTickHub& hub_;
+  int hub_handle_ = 0;
+  TrackerOptions options_;
+  std::unique_ptr<Model> original_, simulated_, controller_;
+  std::unique_ptr<Trajectory> trajectory_;
+  std::unique_ptr<BulletCharacter> character_;
+  std::unique_ptr<ControllerWorkspace> workspace_;
+  State simulated_state_;
+  std::unique_ptr<Measurement> measured_, previous_;
+  bool has_previous_ = false;
+  std::vector<double> tau_;
+  std::vector<CompensationTarget> compensation_;
+  int frame_ = 0;
+  TrackerStatus status_;
+};
+
+}  // namespace pdtrack

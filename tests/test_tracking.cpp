@@ -1,0 +1,131 @@
+// Computed-torque tracking closes the loop (issue 2) and each error method
+// tracks without diverging (issue 4), on synthetic joint-space motion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "pdtrack/tracker.hpp"
+#include "synthetic_motion.hpp"
+
+namespace pdtrack {
+namespace {
+
+// Largest joint rotation error (rad) and root position error (m) between the
+// simulated state and the desired frame.
+struct JointSpaceError {
+  double rotation_rad = 0, root_m = 0;
+};
+JointSpaceError joint_space_error(Tracker& tracker) {
+  State s;
+  tracker.character().read_state(s);
+  const State& d = tracker.trajectory().state(tracker.frame());
+  JointSpaceError e;
+  for (size_t i = 0; i < s.rotation.size(); ++i)
+    e.rotation_rad = std::max(e.rotation_rad, angle_between_rad(s.rotation[i], d.rotation[i]));
+  e.root_m = glm::length(s.root_position_world_m - d.root_position_world_m);
+  return e;
+}
+
+TEST(Tracking, ComputedTorqueStaysOnASmoothTrajectoryOfAll57Dof) {
+  PhysicsWorld world;
+  TrackerOptions options;  // Local error = joint-space PD; kp = 200, kv = 2 sqrt(kp)
+  Tracker tracker(world, test::synthetic_motion(10.0), options);
+  JointSpaceError worst;
+  for (int k = 0; k < 1000; ++k) {
+    world.step();
+    const JointSpaceError e = joint_space_error(tracker);
+    worst.rotation_rad = std::max(worst.rotation_rad, e.rotation_rad);
+    worst.root_m = std::max(worst.root_m, e.root_m);
+  }
+  std::printf("10 s at 100 Hz: max joint error %.3g rad, max root error %.3g m\n", worst.rotation_rad, worst.root_m);
+  EXPECT_EQ(tracker.status().divergence_events, 0);
+  // The paper's forward differences lead the target by half a tick and the
+  // backward-differenced measurement lags by another half: for swings of
+  // 0.5 rad at up to 1.2 Hz the steady error is ~ (kv h thetaddot_max)/kp ~ 0.02-0.03 rad.
+  EXPECT_LT(worst.rotation_rad, 0.05);
+  EXPECT_LT(worst.root_m, 0.01);
+}
+
+// From a still pose with one joint displaced, the error decays as the
+// critically damped e(t) = e0 (1 + w t) exp(-w t), w = sqrt(kp).
+// With differences aligned to Bullet's semi-implicit Euler step and the
+// simulator's velocities, an exact model tracks to round-off: the whole chain
+// (kinematics, RNEA, coordinates, the adapter) is consistent.
+TEST(Tracking, AlignedDifferencesTrackExactly) {
+  PhysicsWorld world;
+  TrackerOptions options;
+  options.differences = Differences::aligned;
+  options.velocity = VelocitySource::simulator;
+  Tracker tracker(world, test::synthetic_motion(10.0), options);
+  JointSpaceError worst;
+  for (int k = 0; k < 998; ++k) {
+    world.step();
+    const JointSpaceError e = joint_space_error(tracker);
+    worst.rotation_rad = std::max(worst.rotation_rad, e.rotation_rad);
+    worst.root_m = std::max(worst.root_m, e.root_m);
+  }
+  std::printf("aligned: max joint error %.3g rad, max root error %.3g m\n", worst.rotation_rad, worst.root_m);
+  EXPECT_LT(worst.rotation_rad, 1e-9);
+  // Bullet integrates the base's centre of mass, not the root origin whose
+  // acceleration we command: a sub-millimetre discretisation residual.
+  EXPECT_LT(worst.root_m, 1e-3);
+}
+
+TEST(Tracking, InitialOffsetDecaysLikeACriticallyDampedSystem) {
+  PhysicsWorld world;
+  TrackerOptions options;
+  options.velocity = VelocitySource::simulator;  // the continuous-time law, without the difference's lag
+  Tracker tracker(world, test::still_motion(3.0), options);
+  State s = tracker.trajectory().state(0);
+  const int joint = 9;  // right upper arm
+  const double e0 = 0.2;
+  s.rotation[joint] = s.rotation[joint] * quat_from_rotation_vector(Vec3(e0, 0, 0));
+  tracker.character().set_state(s);
+  const double w = std::sqrt(options.gains.kp);
+  double worst = 0;
+  for (int k = 1; k <= 150; ++k) {
+    world.step();
+    State now;
+    tracker.character().read_state(now);
+    const double e = angle_between_rad(now.rotation[joint], tracker.trajectory().state(0).rotation[joint]);
+    const double t = k * world.tick_s();
+    const double expected = e0 * (1 + w * t) * std::exp(-w * t);
+    worst = std::max(worst, std::abs(e - expected));
+  }
+  std::printf("max |e(t) - e0 (1 + wt) exp(-wt)| = %.3g rad (e0 = %.2f)\n", worst, e0);
+  EXPECT_LT(worst, 0.05 * e0);
+}
+
+class EveryMethod : public ::testing::TestWithParam<ErrorMethod> {};
+
+TEST_P(EveryMethod, TracksSyntheticMotionWithoutDivergingAtBothScales) {
+  for (double scale : {1.0, 1.1}) {
+    PhysicsWorld world;
+    TrackerOptions options;
+    options.error.method = GetParam();
+    options.scale = scale;
+    Tracker tracker(world, test::synthetic_motion(5.0), options);
+    std::vector<BodyPose> poses(18);
+    double worst_cm = 0;
+    while (!tracker.finished()) {
+      world.step();
+      tracker.read_poses(poses);
+      const auto desired = tracker.trajectory().sample(tracker.frame()).poses;
+      for (size_t i = 0; i < poses.size(); ++i)
+        worst_cm = std::max(worst_cm, 100 * glm::length(poses[i].origin_world_m - desired[i].origin_world_m));
+    }
+    std::printf("%s scale %.1f: max linear error %.2f cm\n", std::string(to_string(GetParam())).c_str(), scale,
+                worst_cm);
+    EXPECT_EQ(tracker.status().divergence_events, 0);
+    EXPECT_TRUE(std::isfinite(worst_cm));
+    EXPECT_LT(worst_cm, scale == 1.0 ? 5.0 : 30.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, EveryMethod,
+                         ::testing::Values(ErrorMethod::local, ErrorMethod::world, ErrorMethod::linear_compensation),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+}  // namespace
+}  // namespace pdtrack
