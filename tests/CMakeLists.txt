@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
 include(GoogleTest)
 
 # Where the tests find ../shared/ (mocap, docs) at run time; they skip with a
@@ -19,7 +20,7 @@ foreach(src ${PDTRACK_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
-  target_link_libraries(${name} PRIVATE pdtrack_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE pdtrack_test_support GTest::gtest_main nlohmann_json::nlohmann_json OpenEXR::OpenEXR)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
@@ -40,3 +41,21 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# The README's tracker example, compiled from the README's own text and run
+# as a test, so that the example a game programmer copies is real.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
+file(READ ${PROJECT_SOURCE_DIR}/README.md _pdtrack_readme)
+string(FIND "${_pdtrack_readme}" "<!-- tracker-example -->" _begin)
+string(FIND "${_pdtrack_readme}" "<!-- /tracker-example -->" _end)
+if(_begin EQUAL -1 OR _end EQUAL -1)
+  message(FATAL_ERROR "README.md lost its <!-- tracker-example --> block")
+endif()
+math(EXPR _length "${_end} - ${_begin}")
+string(SUBSTRING "${_pdtrack_readme}" ${_begin} ${_length} _block)
+string(REGEX REPLACE "^<!-- tracker-example -->[^\n]*\n```cpp\n" "" _block "${_block}")
+string(REGEX REPLACE "```[ \n]*$" "" _block "${_block}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp CONTENT "${_block}")
+add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+target_link_libraries(readme_example PRIVATE pdtrack)
+add_test(NAME readme_example COMMAND readme_example WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

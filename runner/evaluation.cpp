@@ -1,0 +1,93 @@
+#include "evaluation.hpp"
+
+#include <atomic>
+#include <thread>
+
+namespace pdtrack::cli {
+
+Run simulate(const Clip& clip, size_t clip_index, ErrorMethod method, double scale, const EvaluationConfig& c) {
+  PhysicsWorld world(1.0 / clip.motion.rate_hz);
+  TrackerOptions options;
+  options.error.method = method;
+  options.error.beta = c.beta;
+  options.error.reference = c.reference;
+  options.gains = Gains::critically_damped(c.kp);
+  options.scale = scale;
+  options.differences = c.differences;
+  options.velocity = c.velocity;
+  options.model_error_fraction = c.model_error_fraction;
+  Tracker tracker(world, clip.motion, options);
+  const Model& model = tracker.simulated_model();
+  const auto bodies = static_cast<size_t>(model.body_count());
+
+  Run run;
+  run.clip = clip_index;
+  run.method = method;
+  run.scale = scale;
+  run.steps = tracker.trajectory().frame_count() - 1;
+  if (c.keep_errors) {
+    run.angular_deg.resize(static_cast<size_t>(run.steps) * bodies);
+    run.linear_cm.resize(run.angular_deg.size());
+  }
+  std::vector<BodyPose> actual(bodies);
+  std::vector<double> angular(bodies), linear(bodies);
+  for (int s = 0; s < run.steps; ++s) {
+    world.step();
+    tracker.read_poses(actual);
+    // Always against theta, the unmodified desired motion (Tables 1-2 footnote).
+    body_errors(tracker.trajectory().sample(tracker.frame()).poses, actual, angular, linear);
+    accumulate(model, angular, linear, run.stats);
+    if (c.keep_errors)
+      for (size_t i = 0; i < bodies; ++i) {
+        run.angular_deg[static_cast<size_t>(s) * bodies + i] = static_cast<float>(angular[i]);
+        run.linear_cm[static_cast<size_t>(s) * bodies + i] = static_cast<float>(linear[i]);
+      }
+  }
+  run.divergence_events = tracker.status().divergence_events;
+  return run;
+}
+
+std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig& c,
+                          const std::function<void(size_t, size_t)>& progress) {
+  struct Job {
+    size_t clip;
+    ErrorMethod method;
+    double scale;
+  };
+  std::vector<Job> jobs;
+  for (double scale : c.scales)
+    for (ErrorMethod m : c.methods)
+      for (size_t k = 0; k < clips.size(); ++k) jobs.push_back({k, m, scale});
+  std::vector<Run> runs(jobs.size());
+  std::atomic<size_t> next{0}, done{0};
+  auto worker = [&] {
+    for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
+      runs[j] = simulate(clips[jobs[j].clip], jobs[j].clip, jobs[j].method, jobs[j].scale, c);
+      const size_t d = done.fetch_add(1) + 1;
+      if (progress) progress(d, jobs.size());
+    }
+  };
+  const int n = std::max(1, std::min<int>(c.threads, static_cast<int>(jobs.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return runs;
+}
+
+std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationConfig& c) {
+  std::vector<Aggregate> out;
+  for (double scale : c.scales)
+    for (ErrorMethod m : c.methods) {
+      Aggregate a{m, scale, {}, 0};
+      for (const Run& r : runs)  // runs are in clip order within (scale, method)
+        if (r.method == m && r.scale == scale) {
+          a.stats.merge(r.stats);
+          a.steps += r.steps;
+        }
+      out.push_back(a);
+    }
+  return out;
+}
+
+}  // namespace pdtrack::cli

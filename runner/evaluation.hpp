@@ -1,0 +1,62 @@
+#pragma once
+// The paper's evaluation (sec. 4-5): every clip tracked by every method at
+// every scale, errors measured at every step against theta, aggregated over
+// the combined sequence of clips.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pdtrack/motion.hpp"
+#include "pdtrack/tracker.hpp"
+#include "pdtrack/tracking_metrics.hpp"
+
+namespace pdtrack::cli {
+
+struct EvaluationConfig {
+  std::vector<ErrorMethod> methods = {ErrorMethod::local, ErrorMethod::world, ErrorMethod::linear_compensation};
+  std::vector<double> scales = {1.0, 1.1};
+  double beta = 1.0;
+  double kp = 200.0;  // kv = 2 sqrt(kp)
+  ReferenceFrame reference = ReferenceFrame::world;
+  Differences differences = Differences::paper;
+  VelocitySource velocity = VelocitySource::backward_difference;
+  double model_error_fraction = 0.0;
+  int threads = 1;
+  bool keep_errors = false;  // per-step, per-body errors (for --csv and --exr)
+};
+
+struct Clip {
+  std::string name;  // file name, for reports
+  RetargetedMotion motion;
+};
+
+struct Run {
+  size_t clip = 0;
+  ErrorMethod method = ErrorMethod::local;
+  double scale = 1.0;
+  int steps = 0;
+  TrackingStats stats;
+  int divergence_events = 0;
+  // steps x body_count, step-major (kept when EvaluationConfig::keep_errors).
+  std::vector<float> angular_deg, linear_cm;
+};
+
+// One clip, one method, one scale: simulate the whole clip from its first frame.
+Run simulate(const Clip& clip, size_t clip_index, ErrorMethod method, double scale, const EvaluationConfig& config);
+
+// All runs, in a fixed order (scale, method, clip), spread over config.threads
+// threads; results do not depend on the thread count. `progress` (optional)
+// is called with (runs done, runs total) from the worker threads.
+std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig& config,
+                          const std::function<void(size_t, size_t)>& progress = {});
+
+// The combined sequence of all clips for one method and scale.
+struct Aggregate {
+  ErrorMethod method;
+  double scale;
+  TrackingStats stats;
+  long long steps = 0;
+};
+std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationConfig& config);
+
+}  // namespace pdtrack::cli

@@ -1,0 +1,82 @@
+#include "motion_inputs.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace pdtrack::cli {
+namespace fs = std::filesystem;
+
+TimePoint parse_time_point(const std::string& text) {
+  TimePoint t;
+  if (text.empty()) return t;
+  std::string number = text;
+  if (number.back() == 'f' || number.back() == 's') {
+    t.frames = number.back() == 'f';
+    number.pop_back();
+  }
+  size_t used = 0;
+  try {
+    t.value = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != number.size() || number.empty() || !(t.value >= 0) || !std::isfinite(t.value))
+    throw std::invalid_argument("'" + text + "': expected a non-negative time in seconds (1.5, 1.5s) or frames (12f)");
+  t.set = true;
+  return t;
+}
+
+fs::path default_motion_file() {
+  // The source tree's data/ (a build), else the install tree's share/pdtrack.
+  for (const fs::path dir : {fs::path(PDTRACK_SOURCE_DATA_DIR), fs::path(PDTRACK_INSTALL_DATA_DIR)}) {
+    const fs::path f = dir / "motions" / "default_punch_kick.json";
+    if (fs::exists(f)) return f;
+  }
+  throw std::runtime_error("the default motion data/motions/default_punch_kick.json was not found");
+}
+
+std::vector<fs::path> expand_inputs(const std::vector<std::string>& args) {
+  std::vector<fs::path> files;
+  if (args.empty()) return {default_motion_file()};
+  for (const std::string& a : args) {
+    const fs::path p(a);
+    if (fs::is_directory(p)) {
+      std::vector<fs::path> found;
+      for (const auto& e : fs::directory_iterator(p)) {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".bvh" || ext == ".txt" || ext == ".json")) found.push_back(e.path());
+      }
+      std::sort(found.begin(), found.end());
+      if (found.empty()) throw std::runtime_error(p.string() + ": no motion files (.bvh, .txt, .json) in this folder");
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(p)) {
+      files.push_back(p);
+    } else {
+      throw std::runtime_error(p.string() + ": no such file or folder");
+    }
+  }
+  return files;
+}
+
+std::vector<Clip> load_clips(const std::vector<fs::path>& files, const InputOptions& o) {
+  std::vector<Clip> clips;
+  for (const fs::path& f : files) {
+    MotionOptions mo = o.motion;
+    const bool bvh = f.extension() == ".bvh";
+    const bool need_rate = (o.start.set && o.start.frames) || (o.end.set && o.end.frames);
+    double source_rate = 0;
+    if (need_rate) source_rate = load_motion(f, o.motion).info.source_rate_hz;
+    auto seconds = [&](const TimePoint& t) { return t.frames ? t.value / source_rate : t.value; };
+    mo.start_s = o.start.set ? seconds(o.start) : (bvh ? o.bvh_default_start_s : 0.0);
+    if (o.end.set) mo.end_s = seconds(o.end);
+    Clip c;
+    c.name = f.filename().string();
+    c.motion = load_motion(f, mo);
+    if (c.motion.frames.size() < 3)
+      throw std::runtime_error(f.string() + ": fewer than 3 frames after trimming; nothing to track");
+    clips.push_back(std::move(c));
+  }
+  return clips;
+}
+
+}  // namespace pdtrack::cli

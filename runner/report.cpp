@@ -1,0 +1,119 @@
+#include "report.hpp"
+
+#include <cstdio>
+
+namespace pdtrack::cli {
+namespace {
+
+std::string method_row_name(ErrorMethod m, bool numeric) {
+  switch (m) {
+    case ErrorMethod::local: return numeric ? "Local Error" : "Local Space";
+    case ErrorMethod::world: return numeric ? "World Error" : "World Space";
+    case ErrorMethod::linear_compensation: return "Linear Comp";
+  }
+  return "?";
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+const Aggregate* find(const std::vector<Aggregate>& a, ErrorMethod m, double scale) {
+  for (const auto& x : a)
+    if (x.method == m && x.scale == scale) return &x;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string markdown_tables(const std::vector<Aggregate>& aggs, const EvaluationConfig& c) {
+  std::string out;
+  for (double scale : c.scales) {
+    const std::string dims = scale == 1.0 ? "Original Dimensions" : "Scaled Dimensions (x" + fmt("%.3g", scale) + ")";
+    const Aggregate* local = find(aggs, ErrorMethod::local, scale);
+    const Aggregate* any = find(aggs, c.methods.front(), scale);
+    const std::string n_line = "n_all = " + std::to_string(any->stats.all.n) +
+                               ", n_leaf = " + std::to_string(any->stats.leaf.n) + "\n\n";
+    const std::string header =
+        "| | mean Angular | mean Linear | max Angular | max Linear |\n|---|---|---|---|---|\n";
+    if (local) {
+      out += "### Normalised Results: " + dims + " (Local Space = 1)\n\n" + n_line + header;
+      for (int block = 0; block < 2; ++block) {
+        out += block == 0 ? "| **All** | | | | |\n" : "| **Leaf** | | | | |\n";
+        const ErrorStats& base = block == 0 ? local->stats.all : local->stats.leaf;
+        for (ErrorMethod m : c.methods) {
+          if (m == ErrorMethod::local) continue;
+          const ErrorStats& s = block == 0 ? find(aggs, m, scale)->stats.all : find(aggs, m, scale)->stats.leaf;
+          out += "| " + method_row_name(m, false) + " | " +
+                 fmt("%.3f", s.mean_angular_deg() / base.mean_angular_deg()) + " | " +
+                 fmt("%.3f", s.mean_linear_cm() / base.mean_linear_cm()) + " | " +
+                 fmt("%.3f", s.max_angular_deg / base.max_angular_deg) + " | " +
+                 fmt("%.3f", s.max_linear_cm / base.max_linear_cm) + " |\n";
+        }
+      }
+      out += "\n";
+    }
+    out += "### Tracking Results: " + dims + " Numerical\n\n" + n_line + header;
+    for (int block = 0; block < 2; ++block) {
+      out += block == 0 ? "| **All** | | | | |\n" : "| **Leaf** | | | | |\n";
+      for (ErrorMethod m : c.methods) {
+        const ErrorStats& s = block == 0 ? find(aggs, m, scale)->stats.all : find(aggs, m, scale)->stats.leaf;
+        out += "| " + method_row_name(m, true) + " | " + fmt("%.2f°", s.mean_angular_deg()) + " | " +
+               fmt("%.2fcm", s.mean_linear_cm()) + " | " + fmt("%.2f°", s.max_angular_deg) + " | " +
+               fmt("%.2fcm", s.max_linear_cm) + " |\n";
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+nlohmann::json config_json(const EvaluationConfig& c) {
+  nlohmann::json methods = nlohmann::json::array();
+  for (auto m : c.methods) methods.push_back(std::string(to_string(m)));
+  return {{"methods", methods},
+          {"scales", c.scales},
+          {"beta", c.beta},
+          {"kp", c.kp},
+          {"kv", 2.0 * std::sqrt(c.kp)},
+          {"reference", std::string(to_string(c.reference))},
+          {"differences", c.differences == Differences::paper ? "paper" : "aligned"},
+          {"velocity", c.velocity == VelocitySource::backward_difference ? "backward_difference" : "simulator"},
+          {"model_error_fraction", c.model_error_fraction}};
+}
+
+nlohmann::json stats_json(const ErrorStats& s) {
+  return {{"n", s.n},
+          {"mean_angular_deg", s.mean_angular_deg()},
+          {"mean_linear_cm", s.mean_linear_cm()},
+          {"max_angular_deg", s.max_angular_deg},
+          {"max_linear_cm", s.max_linear_cm}};
+}
+
+nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector<Aggregate>& aggs,
+                               const EvaluationConfig& c, double wall_s, long long steps) {
+  nlohmann::json jc = nlohmann::json::array();
+  for (const Clip& clip : clips)
+    jc.push_back({{"file", clip.motion.info.source_file.string()},
+                  {"frames", clip.motion.frames.size()},
+                  {"steps", clip.motion.frames.size() - 1},
+                  {"rate_hz", clip.motion.rate_hz},
+                  {"source_frames", clip.motion.info.source_frames},
+                  {"source_rate_hz", clip.motion.info.source_rate_hz}});
+  nlohmann::json results = nlohmann::json::array();
+  for (const Aggregate& a : aggs)
+    results.push_back({{"method", std::string(to_string(a.method))},
+                       {"scale", a.scale},
+                       {"beta", c.beta},
+                       {"steps", a.steps},
+                       {"all", stats_json(a.stats.all)},
+                       {"leaf", stats_json(a.stats.leaf)}});
+  return {{"config", config_json(c)},
+          {"clips", jc},
+          {"results", results},
+          {"timing", {{"wall_s", wall_s}, {"steps", steps}, {"steps_per_s", wall_s > 0 ? steps / wall_s : 0.0}}}};
+}
+
+}  // namespace pdtrack::cli

@@ -1,0 +1,20 @@
+#pragma once
+// The paper's tables (1-4) as Markdown, and the evaluation as JSON.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "evaluation.hpp"
+
+namespace pdtrack::cli {
+
+// Tables 1/2 (normalised to Local Space Error; needs the local method) and
+// 3/4 (numerical), one pair per scale, in the paper's layout.
+std::string markdown_tables(const std::vector<Aggregate>& aggregates, const EvaluationConfig& config);
+
+nlohmann::json config_json(const EvaluationConfig& config);
+nlohmann::json stats_json(const ErrorStats& stats);
+// {"config", "clips", "results", "timing"} as issue 5 specifies.
+nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector<Aggregate>& aggregates,
+                               const EvaluationConfig& config, double wall_s, long long steps_simulated);
+
+}  // namespace pdtrack::cli

@@ -1,0 +1,170 @@
+// `pdtrack eval` end to end on a short real clip (issue 5's "Must show").
+#include <gtest/gtest.h>
+
+#include <OpenEXR/ImfArray.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "test_support.hpp"
+
+#ifdef PDTRACK_CLI
+namespace pdtrack {
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out;
+};
+Result run(const std::string& args) {
+  const std::string cmd = std::string(PDTRACK_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  Result r{0, {}};
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  r.status = pclose(p);
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(PDTRACK_BINARY_DIR) / "test_runner" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+nlohmann::json read_json(const fs::path& f) {
+  std::ifstream in(f);
+  return nlohmann::json::parse(in);
+}
+
+std::string kick() { return (test::shared_dir() / "mocap/deepmimic/humanoid3d_kick.txt").string(); }
+
+TEST(Runner, JsonHasThreeMethodsTimesTwoScalesWithConsistentCountsAndRatios) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("json");
+  const Result r = run("eval " + kick() + " --json " + (dir / "out.json").string() + " --threads 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = read_json(dir / "out.json");
+  ASSERT_EQ(j["clips"].size(), 1u);
+  const long long steps = j["clips"][0]["steps"];
+  EXPECT_GT(steps, 100);
+  ASSERT_EQ(j["results"].size(), 6u);
+  for (const auto& res : j["results"]) {
+    EXPECT_EQ(res["all"]["n"].get<long long>(), 18 * steps);
+    EXPECT_EQ(res["leaf"]["n"].get<long long>(), 5 * steps);
+    for (const char* block : {"all", "leaf"})
+      for (const char* key : {"mean_angular_deg", "mean_linear_cm", "max_angular_deg", "max_linear_cm"}) {
+        const double v = res[block][key];
+        EXPECT_TRUE(std::isfinite(v) && v > 0) << block << " " << key << " = " << v;
+      }
+  }
+  // The printed normalised tables are the ratios of the numerical values.
+  auto result = [&](const std::string& method, double scale) {
+    for (const auto& res : j["results"])
+      if (res["method"] == method && res["scale"] == scale) return res;
+    return nlohmann::json();
+  };
+  for (double scale : {1.0, 1.1}) {
+    const auto local = result("local", scale);
+    for (const auto& [method, row] : {std::pair{"world", "World Space"}, std::pair{"lincomp", "Linear Comp"}}) {
+      const auto m = result(method, scale);
+      char expected[256];
+      std::snprintf(expected, sizeof expected, "| %s | %.3f | %.3f | %.3f | %.3f |", row,
+                    m["all"]["mean_angular_deg"].get<double>() / local["all"]["mean_angular_deg"].get<double>(),
+                    m["all"]["mean_linear_cm"].get<double>() / local["all"]["mean_linear_cm"].get<double>(),
+                    m["all"]["max_angular_deg"].get<double>() / local["all"]["max_angular_deg"].get<double>(),
+                    m["all"]["max_linear_cm"].get<double>() / local["all"]["max_linear_cm"].get<double>());
+      EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
+    }
+  }
+}
+
+TEST(Runner, ResultsAreByteIdenticalWhateverTheThreadCount) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("threads");
+  std::string dumps[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path f = dir / ("t" + std::to_string(k) + ".json");
+    const Result r = run("eval " + kick() + " " + (test::shared_dir() / "mocap/cmu/88_06.bvh").string() +
+                         " --json " + f.string() + " --threads " + (k == 0 ? "1" : "3"));
+    ASSERT_EQ(r.status, 0) << r.out;
+    auto j = read_json(f);
+    j.erase("timing");
+    dumps[k] = j.dump();
+  }
+  EXPECT_EQ(dumps[0], dumps[1]);
+}
+
+TEST(Runner, ExrErrorMapsHoldTheSameNumbersAsTheCsv) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("maps");
+  const Result r = run("eval " + kick() + " --methods lincomp --scales 1.1 --csv " + (dir / "csv").string() +
+                       " --exr " + (dir / "exr").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const fs::path exr = dir / "exr" / "humanoid3d_kick_lincomp_scale1.1.exr";
+  const fs::path csv = dir / "csv" / "humanoid3d_kick_lincomp_scale1.1.csv";
+  ASSERT_TRUE(fs::exists(exr) && fs::exists(csv)) << r.out;
+  Imf::InputFile in(exr.string().c_str());
+  const Imath::Box2i dw = in.header().dataWindow();
+  const int width = dw.max.x - dw.min.x + 1, height = dw.max.y - dw.min.y + 1;
+  EXPECT_EQ(height, 18);
+  std::vector<float> ang(static_cast<size_t>(width * height)), lin(ang.size());
+  Imf::FrameBuffer fb;
+  fb.insert("angular_deg", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ang.data()), sizeof(float),
+                                      sizeof(float) * static_cast<size_t>(width)));
+  fb.insert("linear_cm", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(lin.data()), sizeof(float),
+                                    sizeof(float) * static_cast<size_t>(width)));
+  in.setFrameBuffer(fb);
+  in.readPixels(dw.min.y, dw.max.y);
+  std::ifstream c(csv);
+  std::string line;
+  std::getline(c, line);
+  EXPECT_EQ(line, "step,time_s,body,angular_deg,linear_cm");
+  long rows = 0;
+  while (std::getline(c, line)) {
+    std::stringstream ss(line);
+    std::string step, t, body, a, l;
+    std::getline(ss, step, ',');
+    std::getline(ss, t, ',');
+    std::getline(ss, body, ',');
+    std::getline(ss, a, ',');
+    std::getline(ss, l, ',');
+    const int x = std::stoi(step) - 1, y = static_cast<int>(rows % 18);
+    ASSERT_LT(x, width);
+    EXPECT_EQ(std::stof(a), ang[static_cast<size_t>(y * width + x)]) << line;
+    EXPECT_EQ(std::stof(l), lin[static_cast<size_t>(y * width + x)]) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<long>(width) * 18);
+  // Outputs are never overwritten unless asked.
+  const Result again = run("eval " + kick() + " --methods lincomp --scales 1.1 --exr " + (dir / "exr").string());
+  EXPECT_NE(again.status, 0);
+  EXPECT_NE(again.out.find("not overwritten"), std::string::npos) << again.out;
+}
+
+TEST(Runner, MalformedMotionFailsClearlyAndNothingPartialIsReported) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("bad");
+  const fs::path bad = dir / "broken.bvh";
+  std::ofstream(bad) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
+  const Result r = run("eval " + kick() + " " + bad.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("broken.bvh"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("Tracking Results"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace pdtrack
+#endif
