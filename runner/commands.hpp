@@ -9,6 +9,7 @@ namespace pdtrack::cli {
 // that subcommand was chosen (returning the process exit code).
 using Action = std::function<int()>;
 Action add_model_command(CLI::App& app);
+Action add_motion_command(CLI::App& app);
 Action add_eval_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
 

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, pdtrack::cli::Action>> actions;
   auto remember = [&](pdtrack::cli::Action a) { actions.emplace_back(app.get_subcommands({}).back(), std::move(a)); };
   remember(pdtrack::cli::add_model_command(app));
+  remember(pdtrack::cli::add_motion_command(app));
   remember(pdtrack::cli::add_eval_command(app));
   remember(pdtrack::cli::add_sweep_command(app));
   try {

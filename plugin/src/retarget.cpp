@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -86,7 +88,9 @@ Subject fit_subject(const Subject& base, double ratio, const std::string& clip_n
   Subject s = base;
   for (double& p : s.inputs_cm) p *= ratio;
   s.mass_kg = base.mass_kg * ratio * ratio * ratio;
-  s.name = base.name + ", scaled by " + std::to_string(ratio).substr(0, 5) + " to fit " + clip_name;
+  char r[32];
+  std::snprintf(r, sizeof r, "%.3f", ratio);
+  s.name = base.name + ", scaled by " + r + " to fit " + clip_name;
   return s;
 }
 
@@ -257,7 +261,7 @@ Retargeted retarget(const SourceClip& clip, const SkeletonMap& map, const Subjec
   for (auto& p : o) p += shift;
 
   out.size_ratio = size_ratio(k, base);
-  out.subject = fit_subject(base, out.size_ratio, clip.source_name);
+  out.subject = fit_subject(base, out.size_ratio, std::filesystem::path(clip.source_name).filename().string());
 
   // Constant alignments: R_body(t) = C W_joint(t) C^T A_body.
   std::array<Quat, human_body_count> align{};
