@@ -86,7 +86,7 @@ int run(const Options& o) {
 
   std::printf("# pdtrack evaluation: %zu clip(s), kp = %g, kv = %.3f, beta = %g, %s differences\n\n", clips.size(),
               c.kp, 2 * std::sqrt(c.kp), c.beta, o.differences.c_str());
-  std::printf("%s", markdown_tables(aggs, c).c_str());
+  std::printf("%s", markdown_tables(aggs, c, clips).c_str());
   int diverged = 0;
   for (const Run& r : runs) diverged += r.divergence_events;
   std::printf("Timing: %lld steps in %.2f s wall (%.0f steps/s, %d threads); divergence events: %d\n", steps, wall_s,

@@ -36,6 +36,10 @@ Run simulate(const Clip& clip, size_t clip_index, ErrorMethod method, double sca
     tracker.read_poses(actual);
     // Always against theta, the unmodified desired motion (Tables 1-2 footnote).
     body_errors(tracker.trajectory().sample(tracker.frame()).poses, actual, angular, linear);
+    for (size_t i = 0; i < bodies; ++i) {
+      if (angular[i] > run.stats.all.max_angular_deg) run.max_angular_at = {clip_index, s + 1, static_cast<int>(i)};
+      if (linear[i] > run.stats.all.max_linear_cm) run.max_linear_at = {clip_index, s + 1, static_cast<int>(i)};
+    }
     accumulate(model, angular, linear, run.stats);
     if (c.keep_errors)
       for (size_t i = 0; i < bodies; ++i) {
@@ -82,6 +86,9 @@ std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationC
       Aggregate a{m, scale, {}, 0};
       for (const Run& r : runs)  // runs are in clip order within (scale, method)
         if (r.method == m && r.scale == scale) {
+          // Strictly greater: the first clip holding the maximum names it.
+          if (r.stats.all.max_angular_deg > a.stats.all.max_angular_deg) a.max_angular_at = r.max_angular_at;
+          if (r.stats.all.max_linear_cm > a.stats.all.max_linear_cm) a.max_linear_at = r.max_linear_at;
           a.stats.merge(r.stats);
           a.steps += r.steps;
         }

@@ -30,6 +30,13 @@ struct Clip {
   RetargetedMotion motion;
 };
 
+// Where a maximum was seen: the run's clip, the step and the body.
+struct MaxLocation {
+  size_t clip = 0;
+  int step = 0;
+  int body = 0;
+};
+
 struct Run {
   size_t clip = 0;
   ErrorMethod method = ErrorMethod::local;
@@ -37,6 +44,7 @@ struct Run {
   int steps = 0;
   TrackingStats stats;
   int divergence_events = 0;
+  MaxLocation max_angular_at, max_linear_at;  // over all bodies
   // steps x body_count, step-major (kept when EvaluationConfig::keep_errors).
   std::vector<float> angular_deg, linear_cm;
 };
@@ -56,6 +64,7 @@ struct Aggregate {
   double scale;
   TrackingStats stats;
   long long steps = 0;
+  MaxLocation max_angular_at, max_linear_at;
 };
 std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationConfig& config);
 

@@ -28,7 +28,8 @@ const Aggregate* find(const std::vector<Aggregate>& a, ErrorMethod m, double sca
 
 }  // namespace
 
-std::string markdown_tables(const std::vector<Aggregate>& aggs, const EvaluationConfig& c) {
+std::string markdown_tables(const std::vector<Aggregate>& aggs, const EvaluationConfig& c,
+                            const std::vector<Clip>& clips) {
   std::string out;
   for (double scale : c.scales) {
     const std::string dims = scale == 1.0 ? "Original Dimensions" : "Scaled Dimensions (x" + fmt("%.3g", scale) + ")";
@@ -64,6 +65,18 @@ std::string markdown_tables(const std::vector<Aggregate>& aggs, const Evaluation
                fmt("%.2fcm", s.mean_linear_cm()) + " | " + fmt("%.2f°", s.max_angular_deg) + " | " +
                fmt("%.2fcm", s.max_linear_cm) + " |\n";
       }
+    }
+    out += "\nWhere the maxima (all bodies) were seen:\n\n";
+    for (ErrorMethod m : c.methods) {
+      const Aggregate* a = find(aggs, m, scale);
+      auto where = [&](const MaxLocation& w) {
+        const Clip& clip = clips[w.clip];
+        return clip.name + ", " + std::string(human_body_name(w.body)) + ", t = " +
+               fmt("%.2f s", w.step / clip.motion.rate_hz) + " of the trimmed clip";
+      };
+      out += "- " + method_row_name(m, true) + ": angular " + fmt("%.2f°", a->stats.all.max_angular_deg) + " at " +
+             where(a->max_angular_at) + "; linear " + fmt("%.2fcm", a->stats.all.max_linear_cm) + " at " +
+             where(a->max_linear_at) + "\n";
     }
     out += "\n";
   }
@@ -102,6 +115,11 @@ nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector
                   {"rate_hz", clip.motion.rate_hz},
                   {"source_frames", clip.motion.info.source_frames},
                   {"source_rate_hz", clip.motion.info.source_rate_hz}});
+  auto where = [&](const MaxLocation& w) {
+    return nlohmann::json{{"file", clips[w.clip].motion.info.source_file.string()},
+                          {"body", std::string(human_body_name(w.body))},
+                          {"time_s", w.step / clips[w.clip].motion.rate_hz}};
+  };
   nlohmann::json results = nlohmann::json::array();
   for (const Aggregate& a : aggs)
     results.push_back({{"method", std::string(to_string(a.method))},
@@ -109,7 +127,9 @@ nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector
                        {"beta", c.beta},
                        {"steps", a.steps},
                        {"all", stats_json(a.stats.all)},
-                       {"leaf", stats_json(a.stats.leaf)}});
+                       {"leaf", stats_json(a.stats.leaf)},
+                       {"max_angular_at", where(a.max_angular_at)},
+                       {"max_linear_at", where(a.max_linear_at)}});
   return {{"config", config_json(c)},
           {"clips", jc},
           {"results", results},

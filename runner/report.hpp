@@ -9,7 +9,8 @@ namespace pdtrack::cli {
 
 // Tables 1/2 (normalised to Local Space Error; needs the local method) and
 // 3/4 (numerical), one pair per scale, in the paper's layout.
-std::string markdown_tables(const std::vector<Aggregate>& aggregates, const EvaluationConfig& config);
+std::string markdown_tables(const std::vector<Aggregate>& aggregates, const EvaluationConfig& config,
+                            const std::vector<Clip>& clips);
 
 nlohmann::json config_json(const EvaluationConfig& config);
 nlohmann::json stats_json(const ErrorStats& stats);
