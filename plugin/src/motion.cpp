@@ -119,7 +119,11 @@ RetargetedMotion from_keyframes(std::string_view text, std::string_view source, 
   for (const auto& k : km.keys) key_times.push_back(k.t_s);
   const auto times = window(source, key_times, o);
   m.frames = sample_keyframes(km, m.skeleton, times);
-  if (o.lowpass) m.frames = lowpass_states(m.frames, o.rate_hz, o.lowpass_hz);
+  if (o.lowpass) {
+    if (!(o.lowpass_hz < 0.45 * o.rate_hz))
+      fail(source, "the low-pass cutoff must be below 0.45 times the rate " + std::to_string(o.rate_hz) + " Hz");
+    m.frames = lowpass_states(m.frames, o.rate_hz, o.lowpass_hz);
+  }
   m.info.start_s = times.front();
   m.info.end_s = times.back();
   return m;
@@ -171,6 +175,9 @@ RetargetedMotion from_clip(SourceClip clip, std::string_view source, const Motio
     for (size_t k = 1; k < r.times_s.size(); ++k)
       if (std::abs(r.times_s[k] - r.times_s[k - 1] - dt) > 1e-3 * dt)
         fail(source, "the low-pass needs uniformly spaced frames; frame " + std::to_string(k) + " is off");
+    if (!(o.lowpass_hz < 0.45 / dt))
+      fail(source, "the low-pass cutoff " + std::to_string(o.lowpass_hz) + " Hz must be below 0.45 times the clip's " +
+                       std::to_string(1.0 / dt) + " Hz frame rate");
     states = lowpass_states(states, 1.0 / dt, o.lowpass_hz);
   }
   const auto times = window(source, r.times_s, o);
