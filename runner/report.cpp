@@ -20,6 +20,12 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// A ratio to the Local baseline; where Local tracks exactly (aligned
+// differences, exact model) there is nothing to normalise by.
+std::string ratio(double value, double local) {
+  return local > 1e-6 ? fmt("%.3f", value / local) : std::string("n/a (Local ~ 0)");
+}
+
 const Aggregate* find(const std::vector<Aggregate>& a, ErrorMethod m, double scale) {
   for (const auto& x : a)
     if (x.method == m && x.scale == scale) return &x;
@@ -47,11 +53,10 @@ std::string markdown_tables(const std::vector<Aggregate>& aggs, const Evaluation
         for (ErrorMethod m : c.methods) {
           if (m == ErrorMethod::local) continue;
           const ErrorStats& s = block == 0 ? find(aggs, m, scale)->stats.all : find(aggs, m, scale)->stats.leaf;
-          out += "| " + method_row_name(m, false) + " | " +
-                 fmt("%.3f", s.mean_angular_deg() / base.mean_angular_deg()) + " | " +
-                 fmt("%.3f", s.mean_linear_cm() / base.mean_linear_cm()) + " | " +
-                 fmt("%.3f", s.max_angular_deg / base.max_angular_deg) + " | " +
-                 fmt("%.3f", s.max_linear_cm / base.max_linear_cm) + " |\n";
+          out += "| " + method_row_name(m, false) + " | " + ratio(s.mean_angular_deg(), base.mean_angular_deg()) +
+                 " | " + ratio(s.mean_linear_cm(), base.mean_linear_cm()) + " | " +
+                 ratio(s.max_angular_deg, base.max_angular_deg) + " | " + ratio(s.max_linear_cm, base.max_linear_cm) +
+                 " |\n";
         }
       }
       out += "\n";
