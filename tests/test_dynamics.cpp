@@ -5,7 +5,9 @@
 #include <random>
 
 #include "pdtrack/bullet_character.hpp"
+#include "pdtrack/kinematics.hpp"
 #include "pdtrack/mass_matrix.hpp"
+#include "pdtrack/physics_world.hpp"
 #include "pdtrack/rnea.hpp"
 #include "test_support.hpp"
 
@@ -56,6 +58,32 @@ TEST(Dynamics, StateRoundTripsThroughBullet) {
       EXPECT_NEAR(std::abs(glm::dot(back.rotation[i], s.rotation[i])), 1.0, 1e-12) << "body " << i;
     EXPECT_LT(max_abs_diff(back.velocity, s.velocity), 1e-12);
   }
+}
+
+// Bullet's own transforms, read after a step, are those of the state it
+// holds now (not the step-old cache), and agree with our kinematics.
+TEST(Dynamics, BulletPosesAfterAStepMatchOurForwardKinematics) {
+  const Model model = test::default_human();
+  PhysicsWorld world;
+  BulletCharacter character(model);
+  character.add_to(world.bullet());
+  std::mt19937_64 rng(11);
+  std::vector<BodyPose> ours(18), bullets(18);
+  double worst = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    character.set_state(test::random_state(model, rng));
+    world.step();
+    State s;
+    character.read_state(s);
+    forward_kinematics(model, s, ours);
+    character.read_poses(bullets);
+    for (size_t i = 0; i < ours.size(); ++i) {
+      worst = std::max(worst, glm::length(ours[i].origin_world_m - bullets[i].origin_world_m));
+      worst = std::max(worst, angle_between_rad(ours[i].world_from_body, bullets[i].world_from_body));
+    }
+  }
+  character.remove_from(world.bullet());
+  EXPECT_LT(worst, 1e-12);
 }
 
 TEST(Dynamics, MassMatrixMatchesInverseDynamicsColumnByColumn) {

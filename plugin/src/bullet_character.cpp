@@ -16,7 +16,15 @@ Quat from_bt(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
 
 }  // namespace
 
-BulletCharacter::BulletCharacter(const Model& model) : model_(model) {
+struct BulletCharacter::Scratch {
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  btAlignedObjectArray<btScalar> r;
+  btAlignedObjectArray<btVector3> v;
+  btAlignedObjectArray<btMatrix3x3> m;
+};
+
+BulletCharacter::BulletCharacter(const Model& model) : model_(model), scratch_(std::make_unique<Scratch>()) {
   const int links = model.body_count() - 1;
   const Body& root = model.body(0);
   body_ = std::make_unique<btMultiBody>(links, root.mass_kg, bt(root.inertia_com_kgm2), /*fixedBase=*/false,
@@ -64,10 +72,8 @@ void BulletCharacter::set_state(const State& s) {
     body_->setJointVelMultiDof(i - 1, vel);
   }
   // Refresh the link caches (rotations, offsets, world transforms).
-  btAlignedObjectArray<btQuaternion> scratch_q;
-  btAlignedObjectArray<btVector3> scratch_m;
-  body_->forwardKinematics(scratch_q, scratch_m);
-  body_->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  body_->forwardKinematics(scratch_->world_to_local, scratch_->local_origin);
+  body_->updateCollisionObjectWorldTransforms(scratch_->world_to_local, scratch_->local_origin);
 }
 
 void BulletCharacter::read_state(State& s) const {
@@ -91,16 +97,16 @@ void BulletCharacter::read_state(State& s) const {
 }
 
 void BulletCharacter::read_poses(std::span<BodyPose> poses) const {
+  // One O(n) pass of Bullet's own kinematics over the current joint state
+  // (localFrameToWorld would walk the chain once per body).
+  body_->forwardKinematics(scratch_->world_to_local, scratch_->local_origin);
   for (int i = 0; i < model_.body_count(); ++i) {
     const Body& b = model_.body(i);
-    const int link = i - 1;  // -1 is the base
+    const btTransform world_from_com =
+        i == 0 ? body_->getBaseWorldTransform() : body_->getLink(i - 1).m_cachedWorldTransform;
     // The body origin sits at -com in the link (COM) frame.
-    const btVector3 origin = body_->localPosToWorld(link, bt(-b.com_m));
-    const btMatrix3x3 basis = body_->localFrameToWorld(link, btMatrix3x3::getIdentity());
-    btQuaternion q;
-    basis.getRotation(q);
-    poses[static_cast<size_t>(i)].origin_world_m = from_bt(origin);
-    poses[static_cast<size_t>(i)].world_from_body = glm::normalize(from_bt(q));
+    poses[static_cast<size_t>(i)].origin_world_m = from_bt(world_from_com * bt(-b.com_m));
+    poses[static_cast<size_t>(i)].world_from_body = glm::normalize(from_bt(world_from_com.getRotation()));
   }
 }
 
@@ -140,11 +146,9 @@ void BulletCharacter::begin_tick() {
 void BulletCharacter::forward_dynamics(std::span<const double> tau, std::span<double> qddot) {
   begin_tick();
   add_generalized_forces(tau);
-  btAlignedObjectArray<btScalar> scratch_r;
-  btAlignedObjectArray<btVector3> scratch_v;
-  btAlignedObjectArray<btMatrix3x3> scratch_m;
-  body_->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0, scratch_r, scratch_v, scratch_m, false, false, false);
-  const btScalar* out = &scratch_r[body_->getNumDofs()];  // [base omega_dot, base COM accel, joints]
+  body_->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0, scratch_->r, scratch_->v, scratch_->m, false, false,
+                                                              false);
+  const btScalar* out = &scratch_->r[body_->getNumDofs()];  // [base omega_dot, base COM accel, joints]
   body_->clearForcesAndTorques();
 
   const Quat world_from_root = glm::conjugate(from_bt(body_->getWorldToBaseRot()));

@@ -37,8 +37,9 @@ class BulletCharacter {
   void set_state(const State& state);
   // Reads the current configuration and generalised velocity back.
   void read_state(State& state) const;
-  // World poses of every body at its joint origin, from Bullet's own current
-  // transforms (localFrameToWorld, never the step-old cached transforms).
+  // World poses of every body at its joint origin, from Bullet's own
+  // forward kinematics run now on its current joint state (never the
+  // step-old transforms the world cached at the start of the step).
   void read_poses(std::span<BodyPose> poses) const;
 
   // Starts a tick's forces from a clean slate: clears every force and torque
@@ -61,8 +62,10 @@ class BulletCharacter {
   void forward_dynamics(std::span<const double> tau, std::span<double> qddot);
 
  private:
+  struct Scratch;
   const Model& model_;
   std::unique_ptr<btMultiBody> body_;
+  std::unique_ptr<Scratch> scratch_;  // Bullet's work arrays, reused (no allocation per tick)
 };
 
 }  // namespace pdtrack
