@@ -9,8 +9,11 @@ add_library(pdtrack_bench_support STATIC bench_support.cpp)
 target_include_directories(pdtrack_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pdtrack_bench_support PUBLIC pdtrack)
 target_compile_options(pdtrack_bench_support PRIVATE -Wall -Wextra)
+get_filename_component(PDTRACK_BENCH_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
+target_compile_definitions(pdtrack_bench_support PRIVATE
+  PDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PDTRACK_SHARED_DIR="${PDTRACK_BENCH_SHARED_DIR}")
 
-add_executable(pdtrack_bench bench_dynamics.cpp bench_bullet.cpp)
+add_executable(pdtrack_bench bench_dynamics.cpp bench_bullet.cpp bench_tracking.cpp bench_many.cpp)
 target_link_libraries(pdtrack_bench PRIVATE pdtrack_bench_support benchmark::benchmark_main)
 target_compile_options(pdtrack_bench PRIVATE -Wall -Wextra)
 

@@ -1,5 +1,7 @@
 #include "bench_support.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <random>
 
 #include "pdtrack/human_model.hpp"
@@ -39,6 +41,29 @@ std::vector<DynamicsInput> realistic_inputs(const Model& model, int count, std::
     for (double& a : in.qddot) a = 20.0 * u(rng);
   }
   return inputs;
+}
+
+std::filesystem::path default_motion_file() {
+  return std::filesystem::path(PDTRACK_SOURCE_DIR) / "data" / "motions" / "default_punch_kick.json";
+}
+
+std::vector<std::filesystem::path> cmu_clips() {
+  std::vector<std::filesystem::path> clips;
+  // $PDTRACK_SHARED_DIR overrides the ../shared beside the source tree.
+  const char* env = std::getenv("PDTRACK_SHARED_DIR");
+  const std::filesystem::path dir = std::filesystem::path(env ? env : PDTRACK_SHARED_DIR) / "mocap" / "cmu";
+  if (!std::filesystem::is_directory(dir)) return clips;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".bvh") clips.push_back(entry.path());
+  std::sort(clips.begin(), clips.end());
+  return clips;
+}
+
+RetargetedMotion load_clip(const std::filesystem::path& file, double max_seconds) {
+  MotionOptions options;
+  options.rate_hz = 100.0;
+  options.end_s = max_seconds;
+  return load_motion(file, options);
 }
 
 }  // namespace pdtrack::bench

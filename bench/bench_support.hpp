@@ -3,9 +3,11 @@
 // of realistic states, so that ours and Pinocchio (bench/pinocchio/) time the
 // very same inputs.
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include "pdtrack/model.hpp"
+#include "pdtrack/motion.hpp"
 #include "pdtrack/state.hpp"
 
 namespace pdtrack::bench {
@@ -27,5 +29,14 @@ std::vector<DynamicsInput> realistic_inputs(const Model& model, int count, std::
 // A power of two, so that cycling through the pool is a mask; small enough
 // (256 x ~1 KiB) to stay in L2 like one character's data in a game tick.
 inline constexpr int pool_size = 256;
+
+// The project's own motion (data/motions/default_punch_kick.json), always present.
+std::filesystem::path default_motion_file();
+// The CMU clips in ../shared/mocap/cmu/ (or $PDTRACK_SHARED_DIR/mocap/cmu/),
+// sorted; empty when there are none.
+std::vector<std::filesystem::path> cmu_clips();
+// A clip at 100 Hz, trimmed to its first `max_seconds` (memory: every
+// tracker keeps its own trajectory, ~3.4 KB a frame).
+RetargetedMotion load_clip(const std::filesystem::path& file, double max_seconds = 10.0);
 
 }  // namespace pdtrack::bench

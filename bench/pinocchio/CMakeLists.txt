@@ -29,5 +29,6 @@ foreach(variant headers shipped)
   add_executable(${target} main.cpp pinocchio_model.cpp ${PDTRACK_BENCH_DIR}/bench_support.cpp)
   target_include_directories(${target} PRIVATE ${PDTRACK_BENCH_DIR})
   target_link_libraries(${target} PRIVATE pdtrack::pdtrack ${pin_target} benchmark::benchmark)
-  target_compile_definitions(${target} PRIVATE PDTRACK_PINOCCHIO_VARIANT="${variant}")
+  target_compile_definitions(${target} PRIVATE PDTRACK_PINOCCHIO_VARIANT="${variant}"
+    PDTRACK_SOURCE_DIR="${PDTRACK_BENCH_DIR}/.." PDTRACK_SHARED_DIR="${PDTRACK_BENCH_DIR}/../../shared")
 endforeach()
