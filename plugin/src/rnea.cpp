@@ -12,55 +12,61 @@ RneaWorkspace::RneaWorkspace(const Model& model) {
   moment_.resize(n);
 }
 
+// Cost per body (docs/performance.md): one quaternion to matrix, five 3x3
+// matrix-vector products and ten cross products; nothing else. R^T x is
+// written x * R (glm's row-vector product), which skips forming R^T.
 void rnea(const Model& model, const State& state, std::span<const double> qddot, RneaWorkspace& w,
           std::span<double> tau) {
   const int n = model.body_count();
   const std::span<const double> qd(state.velocity);
 
-  // Forward pass: velocities and accelerations, each in its own body frame.
+  // Root: velocities and accelerations into its own frame. Gravity enters as
+  // an upward acceleration of the base, so every body then feels -g.
   const Mat3 world_from_root = glm::mat3_cast(state.rotation[0]);
-  const Mat3 root_from_world = glm::transpose(world_from_root);
   w.parent_from_body_[0] = world_from_root;
-  w.omega_[0] = root_from_world * block3(qd, 0);
-  w.omega_dot_[0] = root_from_world * block3(qddot, 0);
-  // Gravity as an upward acceleration of the base: every body then feels -g.
-  w.accel_[0] = root_from_world * (block3(qddot, 3) - model.gravity_world());
+  w.omega_[0] = block3(qd, 0) * world_from_root;
+  w.omega_dot_[0] = block3(qddot, 0) * world_from_root;
+  w.accel_[0] = (block3(qddot, 3) - model.gravity_world()) * world_from_root;
 
+  // Forward pass: each body's velocities and accelerations in its own frame,
+  // and the force and moment (about its origin) that its own motion needs.
   for (int i = 0; i < n; ++i) {
     const auto u = static_cast<size_t>(i);
+    const Body& b = model.body(i);
     if (i > 0) {
-      const auto p = static_cast<size_t>(model.parent(i));
-      const Mat3 R = glm::mat3_cast(state.rotation[u]);
-      const Mat3 Rt = glm::transpose(R);
+      const auto p = static_cast<size_t>(b.parent);
+      const Mat3 R = glm::mat3_cast(state.rotation[u]);  // parent_from_body
       w.parent_from_body_[u] = R;
-      const Vec3 r = model.body(i).origin_in_parent_m;
+      const Vec3& r = b.origin_in_parent_m;
       const int o = Model::dof_offset(i);
       const Vec3 qd_i = block3(qd, o);
-      const Vec3 omega_parent = Rt * w.omega_[p];
+      const Vec3& omega_p = w.omega_[p];
+      const Vec3 omega_parent = omega_p * R;  // the parent's angular velocity, in this frame
       w.omega_[u] = omega_parent + qd_i;
-      w.omega_dot_[u] = Rt * w.omega_dot_[p] + block3(qddot, o) + glm::cross(omega_parent, qd_i);
-      w.accel_[u] = Rt * (w.accel_[p] + glm::cross(w.omega_dot_[p], r) +
-                          glm::cross(w.omega_[p], glm::cross(w.omega_[p], r)));
+      w.omega_dot_[u] = w.omega_dot_[p] * R + block3(qddot, o) + glm::cross(omega_parent, qd_i);
+      // The joint point's acceleration in the parent: a_p + omegadot_p x r + omega_p x (omega_p x r).
+      w.accel_[u] = (w.accel_[p] + glm::cross(w.omega_dot_[p], r) + glm::cross(omega_p, glm::cross(omega_p, r))) * R;
     }
-    const Body& b = model.body(i);
     const Vec3& om = w.omega_[u];
     const Vec3& omd = w.omega_dot_[u];
-    const Vec3 a_com = w.accel_[u] + glm::cross(omd, b.com_m) + glm::cross(om, glm::cross(om, b.com_m));
+    const Vec3& c = b.com_m;
+    const Vec3 a_com = w.accel_[u] + glm::cross(omd, c) + glm::cross(om, glm::cross(om, c));
     const Vec3 f = b.mass_kg * a_com;
-    const Vec3 I = b.inertia_com_kgm2;  // diagonal in body axes
-    const Vec3 Iw = I * om;
+    const Vec3& I = b.inertia_com_kgm2;  // principal moments: diagonal in body axes
     w.force_[u] = f;
-    w.moment_[u] = I * omd + glm::cross(om, Iw) + glm::cross(b.com_m, f);
+    w.moment_[u] = I * omd + glm::cross(om, I * om) + glm::cross(c, f);
   }
 
-  // Backward pass: accumulate each subtree's force and moment into its parent.
+  // Backward pass: accumulate each subtree's force and moment into its
+  // parent; the joint torque is the moment that reaches the joint.
   for (int i = n - 1; i > 0; --i) {
     const auto u = static_cast<size_t>(i);
-    const auto p = static_cast<size_t>(model.parent(i));
+    const Body& b = model.body(i);
+    const auto p = static_cast<size_t>(b.parent);
     const Mat3& R = w.parent_from_body_[u];
     const Vec3 f_parent = R * w.force_[u];
     w.force_[p] += f_parent;
-    w.moment_[p] += R * w.moment_[u] + glm::cross(model.body(i).origin_in_parent_m, f_parent);
+    w.moment_[p] += R * w.moment_[u] + glm::cross(b.origin_in_parent_m, f_parent);
     set_block3(tau, Model::dof_offset(i), w.moment_[u]);
   }
   set_block3(tau, 0, world_from_root * w.moment_[0]);
