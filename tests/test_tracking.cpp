@@ -97,6 +97,42 @@ TEST(Tracking, InitialOffsetDecaysLikeACriticallyDampedSystem) {
   EXPECT_LT(worst, 0.05 * e0);
 }
 
+// Method, beta, reference frame and gains change between two ticks without a
+// reset: the clip time runs on and the tracking stays bounded.
+TEST(Tracking, SettingsChangeLiveWithoutAReset) {
+  PhysicsWorld world;
+  Tracker tracker(world, test::synthetic_motion(4.0), TrackerOptions{});
+  std::vector<BodyPose> poses(18);
+  double worst_cm = 0;
+  for (int k = 0; k < 300; ++k) {
+    if (k == 60) tracker.set_method(ErrorMethod::world);
+    if (k == 120) tracker.set_reference(ReferenceFrame::root);
+    if (k == 180) {
+      tracker.set_method(ErrorMethod::linear_compensation);
+      tracker.set_beta(0.5);
+    }
+    if (k == 240) {
+      Gains g = Gains::critically_damped(400);
+      g.kp_per_body.assign(18, -1.0);
+      g.kp_per_body[head] = 100;  // a per-body override
+      tracker.set_gains(g);
+    }
+    const int before = tracker.frame();
+    world.step();
+    EXPECT_EQ(tracker.frame(), before + 1);
+    tracker.read_poses(poses);
+    const auto desired = tracker.trajectory().sample(tracker.frame()).poses;
+    for (size_t i = 0; i < poses.size(); ++i)
+      worst_cm = std::max(worst_cm, 100 * glm::length(poses[i].origin_world_m - desired[i].origin_world_m));
+  }
+  EXPECT_EQ(tracker.options().error.method, ErrorMethod::linear_compensation);
+  EXPECT_EQ(tracker.options().error.beta, 0.5);
+  EXPECT_EQ(tracker.options().gains.kp_of(head), 100);
+  EXPECT_EQ(tracker.status().divergence_events, 0);
+  EXPECT_LT(worst_cm, 5.0);
+  EXPECT_THROW(tracker.set_beta(1.5), std::invalid_argument);
+}
+
 class EveryMethod : public ::testing::TestWithParam<ErrorMethod> {};
 
 TEST_P(EveryMethod, TracksSyntheticMotionWithoutDivergingAtBothScales) {
