@@ -219,14 +219,7 @@ TEST(Skeleton, RestStateReproducesTheSkeletonsJointPositions) {
 
 #ifdef PDTRACK_CLI
 std::string run_cli(const std::string& args, int& status) {
-  const std::string cmd = std::string(PDTRACK_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  status = pclose(p);
-  return out;
+  return test::run_command(std::string(PDTRACK_CLI) + " " + args, status);
 }
 
 TEST(Cli, ModelJsonOnTheDefaultSubjectAndScaled) {

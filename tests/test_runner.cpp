@@ -27,13 +27,8 @@ struct Result {
   std::string out;
 };
 Result run(const std::string& args) {
-  const std::string cmd = std::string(PDTRACK_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
   Result r{0, {}};
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  r.status = pclose(p);
+  r.out = test::run_command(std::string(PDTRACK_CLI) + " " + args, r.status);
   return r;
 }
 

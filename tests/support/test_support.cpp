@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include <cstdio>
+
 #include "pdtrack/human_model.hpp"
 #include "pdtrack/rotation.hpp"
 
@@ -11,6 +13,20 @@ std::filesystem::path shared_dir() {
 }
 
 std::filesystem::path source_dir() { return std::filesystem::path(PDTRACK_SOURCE_DIR); }
+
+std::string run_command(const std::string& command_line, int& status) {
+  FILE* p = popen((command_line + " 2>&1").c_str(), "r");
+  std::string out;
+  if (!p) {
+    status = -1;
+    return out;
+  }
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  status = pclose(p);
+  return out;
+}
 
 std::vector<double> random_vector(int n, std::mt19937_64& rng, double magnitude) {
   std::uniform_real_distribution<double> u(-magnitude, magnitude);

@@ -19,6 +19,10 @@ std::filesystem::path shared_dir();
 
 std::filesystem::path source_dir();
 
+// Runs a shell command line, returns its stdout and stderr together; `status`
+// receives pclose's status (0 on success).
+std::string run_command(const std::string& command_line, int& status);
+
 // A random configuration (rotations up to `max_angle_rad` from `base` per
 // joint) and velocity (each component uniform in +-max_rate), from `rng`.
 State random_state(const Model& model, std::mt19937_64& rng, double max_angle_rad = 1.2, double max_rate = 3.0);
