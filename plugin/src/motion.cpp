@@ -92,6 +92,7 @@ std::vector<double> window(std::string_view source, const std::vector<double>& t
   if (!(t1 - t0 >= 2.0 / o.rate_hz - 1e-9))
     fail(source, "the trim window [" + std::to_string(o.start_s) + ", " + std::to_string(o.end_s) + "] s leaves fewer than 3 frames of the clip's [" +
                      std::to_string(times.front()) + ", " + std::to_string(times.back()) + "] s");
+  if ((t1 - t0) * o.rate_hz > 1e8) fail(source, "the clip would give more than 1e8 frames at " + std::to_string(o.rate_hz) + " Hz");
   return resample_times(t0, t1, o.rate_hz);
 }
 
@@ -206,6 +207,12 @@ RetargetedMotion load_motion_text(std::string_view text_in, std::string_view sou
                  "(JSON with \"Frames\") or pdtrack keyframes (JSON with \"format\": \"pdtrack-keyframes\")");
   } else {
     fail(source, "unknown motion format '" + format + "' (expected bvh, deepmimic or keyframes)");
+  }
+  // The model the frames are for must exist (Model validates the masses and inertias).
+  try {
+    (void)motion_model(m);
+  } catch (const std::invalid_argument& e) {
+    fail(source, std::string("the retargeted skeleton gives no valid model: ") + e.what());
   }
   m.rate_hz = o.rate_hz;
   m.info.source_file = std::filesystem::path(std::string(source));
