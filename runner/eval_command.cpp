@@ -26,25 +26,11 @@ struct Options {
   int threads = 0;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  size_t b = 0;
-  while (b <= s.size()) {
-    const size_t e = s.find(',', b);
-    const std::string item = s.substr(b, e == std::string::npos ? std::string::npos : e - b);
-    if (!item.empty()) out.push_back(item);
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
-  return out;
-}
-
 int run(const Options& o) {
   EvaluationConfig c;
-  c.methods.clear();
-  for (const auto& m : split(o.methods)) c.methods.push_back(parse_error_method(m));
+  c.methods = parse_methods(o.methods);
   c.scales.clear();
-  for (const auto& s : split(o.scales)) {
+  for (const auto& s : split_commas(o.scales)) {
     const double v = std::stod(s);
     if (!(v > 0.1 && v < 10)) throw std::invalid_argument("--scales: '" + s + "' is not a scale in (0.1, 10)");
     c.scales.push_back(v);

@@ -6,6 +6,26 @@
 namespace pdtrack::cli {
 namespace fs = std::filesystem;
 
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  size_t b = 0;
+  while (b <= s.size()) {
+    const size_t e = s.find(',', b);
+    const std::string item = s.substr(b, e == std::string::npos ? std::string::npos : e - b);
+    if (!item.empty()) out.push_back(item);
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  return out;
+}
+
+std::vector<ErrorMethod> parse_methods(const std::string& text) {
+  std::vector<ErrorMethod> methods;
+  for (const auto& m : split_commas(text)) methods.push_back(parse_error_method(m));
+  if (methods.empty()) throw std::invalid_argument("--methods: expected local, world and/or lincomp");
+  return methods;
+}
+
 TimePoint parse_time_point(const std::string& text) {
   TimePoint t;
   if (text.empty()) return t;

@@ -39,13 +39,7 @@ std::vector<double> parse_values(const std::string& s) {
     for (int k = 0; a + k * step <= b + 0.5 * step; ++k) v.push_back(a + k * step);
     return v;
   }
-  size_t b = 0;
-  while (b < s.size()) {
-    const size_t e = s.find(',', b);
-    v.push_back(std::stod(s.substr(b, e == std::string::npos ? std::string::npos : e - b)));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
+  for (const auto& item : split_commas(s)) v.push_back(std::stod(item));
   if (v.empty()) throw std::invalid_argument("--values: empty");
   return v;
 }
@@ -55,14 +49,7 @@ int run(const Options& o) {
     throw std::invalid_argument("--param: expected scale, beta or kp");
   const std::vector<double> values = parse_values(o.values);
   EvaluationConfig base;
-  base.methods.clear();
-  size_t b = 0;
-  while (b < o.methods.size()) {
-    const size_t e = o.methods.find(',', b);
-    base.methods.push_back(parse_error_method(o.methods.substr(b, e == std::string::npos ? std::string::npos : e - b)));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
+  base.methods = parse_methods(o.methods);
   base.scales = {o.scale};
   base.beta = o.beta;
   base.kp = o.kp;

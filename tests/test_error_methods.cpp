@@ -133,8 +133,8 @@ TEST_F(RandomStates, BetaZeroMakesLinearCompensationEqualWorldOnEveryJoint) {
     const Errors a = errors(model, t, t.sample(0), meas, lc);
     const Errors b = errors(model, t, t.sample(0), meas, method(ErrorMethod::world));
     for (size_t k = 0; k < a.e.size(); ++k) {
-      EXPECT_NEAR(a.e[k], b.e[k], 1e-14) << k;
-      EXPECT_NEAR(a.edot[k], b.edot[k], 1e-14) << k;
+      EXPECT_EQ(a.e[k], b.e[k]) << k;  // bit for bit
+      EXPECT_EQ(a.edot[k], b.edot[k]) << k;
     }
   }
 }

@@ -149,6 +149,28 @@ TEST(Runner, ExrErrorMapsHoldTheSameNumbersAsTheCsv) {
   EXPECT_NE(again.out.find("not overwritten"), std::string::npos) << again.out;
 }
 
+// The sweep measures what eval measures; at beta = 0 Linear Compensation is
+// exactly World (the property holds end to end, through the simulation).
+TEST(Runner, SweepOverBetaAtZeroGivesWorldExactly) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("sweep");
+  const Result r = run("sweep " + kick() + " --param beta --values 0,1 --methods world,lincomp --scale 1.1 --json " +
+                       (dir / "s.json").string() + " --csv " + (dir / "s.csv").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = read_json(dir / "s.json");
+  ASSERT_EQ(j["points"].size(), 2u);
+  const auto& at0 = j["points"][0]["results"];
+  EXPECT_EQ(at0[0]["method"], "world");
+  EXPECT_EQ(at0[0]["all"], at0[1]["all"]);
+  EXPECT_EQ(at0[0]["leaf"], at0[1]["leaf"]);
+  const auto& at1 = j["points"][1]["results"];
+  EXPECT_NE(at1[0]["all"]["mean_linear_cm"], at1[1]["all"]["mean_linear_cm"]);
+  std::ifstream csv(dir / "s.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "param,value,method,block,n,mean_angular_deg,mean_linear_cm,max_angular_deg,max_linear_cm");
+}
+
 TEST(Runner, MalformedMotionFailsClearlyAndNothingPartialIsReported) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = scratch("bad");

@@ -52,12 +52,16 @@ JointError root_referenced_error(int i, const TrajectorySample& d, const Measure
           glm::conjugate(root_from_body_q) * (omega_theta_root - omega_q_root)};
 }
 
-// Linear Compensation Error, eq. (6)-(10), for a non-leaf body: the rotation
-// error against theta' = R'^beta theta, whose +z drawn from the measured
-// origin points at z_i; edot gains the rate of theta' (world frame).
-// Returns the rotation error and its rate in the WORLD frame.
-JointError compensated_error_world(int i, const Trajectory& traj, const TrajectorySample& d, const Measurement& m,
-                                   double beta, CompensationTarget* out) {
+// Linear Compensation Error, eq. (6)-(10), for a non-leaf body: the
+// compensated orientation theta' = R'^beta theta, whose +z drawn from the
+// measured origin points at z_i, and the rate of the error against it
+// (world frame), which gains the rate of theta'.
+struct Compensated {
+  Quat theta_prime;  // world_from_body
+  Vec3 edot_world;
+};
+Compensated compensate(int i, const Trajectory& traj, const TrajectorySample& d, const Measurement& m, double beta,
+                       CompensationTarget* out) {
   const auto u = static_cast<size_t>(i);
   const BodyPose& theta = d.poses[u];
   const BodyPose& q = m.poses[u];
@@ -78,7 +82,7 @@ JointError compensated_error_world(int i, const Trajectory& traj, const Trajecto
   // (z - theta_p) x edot_p / d^2 to first order (docs/methods.md derives it).
   if (d_i > 0) edot += beta * glm::cross(from_theta, edot_linear) / (d_i * d_i);
   if (out) *out = {z, theta_prime, true};
-  return {rotation_vector(theta_prime * glm::conjugate(q.world_from_body)), edot};
+  return {theta_prime, edot};
 }
 
 }  // namespace
@@ -119,7 +123,8 @@ void state_error(const Model& model, const Trajectory& traj, const TrajectorySam
   {
     JointError r;
     if (lincomp && !model.is_leaf(0)) {
-      r = compensated_error_world(0, traj, d, m, settings.beta, target(0));
+      const Compensated c = compensate(0, traj, d, m, settings.beta, target(0));
+      r = {rotation_vector(c.theta_prime * glm::conjugate(m.poses[0].world_from_body)), c.edot_world};
     } else {
       r = {rotation_vector(d.poses[0].world_from_body * glm::conjugate(m.poses[0].world_from_body)),
            d.velocities[0].omega_world - m.velocities[0].omega_world};
@@ -141,9 +146,11 @@ void state_error(const Model& model, const Trajectory& traj, const TrajectorySam
         if (model.is_leaf(i)) {
           j = world_error(i, d, m);  // leaves keep the World Space Error (sec. 3.3)
         } else {
-          const JointError w = compensated_error_world(i, traj, d, m, settings.beta, target(i));
-          const Quat body_from_world = glm::conjugate(m.poses[static_cast<size_t>(i)].world_from_body);
-          j = {body_from_world * w.e, body_from_world * w.edot};
+          // The error against theta' in the measured child frame, as the
+          // World error against theta: beta = 0 gives World bit for bit.
+          const Compensated c = compensate(i, traj, d, m, settings.beta, target(i));
+          const Quat& R_q = m.poses[static_cast<size_t>(i)].world_from_body;
+          j = {orientation_error_body(R_q, c.theta_prime), glm::conjugate(R_q) * c.edot_world};
         }
         break;
     }
