@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "pdtrack/bvh.hpp"
 #include "pdtrack/motion.hpp"
@@ -103,6 +104,48 @@ TEST(Retarget, RestFramesFollowTheConventions) {
   const Subject big = fit_subject(s, 1.1, "clip");
   EXPECT_NEAR(big.mass_kg, 80 * 1.331, 1e-9);
   EXPECT_NEAR(big.P(27), 1.1 * s.P(27), 1e-12);
+}
+
+// DeepMimic's revolute knee and elbow (about the URDF's z, the character's
+// right) become pure flexions of the model's shank (-x) and forearm (+y),
+// the axes docs/motion.md gives for keyframes: the axis conversion and the
+// rest alignment agree with the conventions.
+TEST(Retarget, DeepMimicKneesAndElbowsAreFlexionsAboutTheConventionsAxes) {
+  std::string frames;
+  for (int f = 0; f < 3; ++f) {
+    // Root, chest, neck, right hip identity; right knee -1.0 rad; ...; right elbow +0.6 rad.
+    frames += std::string(f ? ", " : "") +
+              "[0.0333333, 0, 0.9, 0, 1,0,0,0, 1,0,0,0, 1,0,0,0, 1,0,0,0, -1.0, 1,0,0,0, 1,0,0,0, 0.6, 1,0,0,0, 0, 1,0,0,0, 1,0,0,0, 0]";
+  }
+  MotionOptions o;
+  o.rate_hz = 1 / 0.0333333;
+  const RetargetedMotion m = load_motion_text("{\"Loop\": \"none\", \"Frames\": [" + frames + "]}", "synthetic.txt", o);
+  EXPECT_EQ(m.info.map_name, "DeepMimic humanoid (15 links)");
+  const Model model = motion_model(m);
+  const State rest = rest_state(model, m.skeleton);
+  auto joint_rotation = [&](int b) {  // exp(r) of parent_from_body = rest * exp(r)
+    return rotation_vector(glm::conjugate(rest.rotation[static_cast<size_t>(b)]) * m.frames[0].rotation[static_cast<size_t>(b)]);
+  };
+  EXPECT_LT(glm::length(joint_rotation(right_shank) - Vec3(-1.0, 0, 0)), 1e-9);
+  EXPECT_LT(glm::length(joint_rotation(right_forearm) - Vec3(0, 0.6, 0)), 1e-9);
+  EXPECT_LT(glm::length(joint_rotation(left_shank)), 1e-9);
+  EXPECT_LT(glm::length(joint_rotation(right_thigh)), 1e-9);
+}
+
+TEST(Retarget, UnitsAreDetectedWhenTheMapGivesNone) {
+  PDTRACK_REQUIRE_SHARED();
+  for (const auto& [clip, map_file, unit] :
+       {std::tuple{"mocap/cmu/02_01.bvh", "cmu_motionbuilder.json", 0.0254 / 0.45}, std::tuple{"mocap/cmu/88_06.bvh", "cmu_daz.json", 0.01}}) {
+    std::string text = slurp(test::source_dir() / "data/maps" / map_file);
+    const auto at = text.find("\"unit_m\"");
+    text.erase(at, text.find('\n', at) - at + 1);
+    const fs::path map = fs::path(testing::TempDir()) / "pdtrack_map_without_unit.json";
+    std::ofstream(map) << text;
+    MotionOptions o;
+    o.map_file = map;
+    EXPECT_DOUBLE_EQ(load_motion(test::shared_dir() / clip, o).info.unit_m, unit) << clip;
+    fs::remove(map);
+  }
 }
 
 #ifdef PDTRACK_CLI
