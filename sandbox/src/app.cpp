@@ -1,0 +1,281 @@
+#include "app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "clip_loader.hpp"
+#include "picking.hpp"
+
+namespace sandbox {
+namespace {
+
+// G cycles through these (the paper's kp = 200 among them).
+constexpr double kp_choices[] = {50.0, 100.0, 200.0, 400.0, 800.0};
+
+std::vector<Mesh> body_meshes(const pdtrack::Model& model) {
+  std::vector<Mesh> meshes;
+  for (const pdtrack::Body& b : model.bodies()) meshes.push_back(solid_mesh(b.solid));
+  return meshes;
+}
+
+WindowSettings window_settings(const Options& o) {
+  WindowSettings w;
+  w.width = o.width;
+  w.height = o.height;
+  w.debug_context = o.check_gl;
+  w.vsync = o.vsync;
+  return w;
+}
+
+}  // namespace
+
+App::App(const Options& options)
+    : options_(options),
+      window_(window_settings(options)),
+      gl_check_(options.check_gl),
+      ui_(window_),
+      input_(*this, camera_, window_) {
+  window_.set_sink(&input_);
+  script_ = parse_key_script(options_.keys);
+  view_.panel = !options_.hide_panel;
+  view_.targets = options_.show_targets;
+  if (options_.motions.empty()) {
+    clips_.push_back({default_motion_file(options_.data_dir), ""});
+  } else {
+    for (const auto& m : options_.motions) clips_.push_back({m, ""});
+  }
+  for (auto& c : clips_) c.label = clip_label(c.file);
+
+  SimulationSettings s;
+  s.method = options_.method;
+  s.reference = options_.reference;
+  s.beta = options_.beta;
+  s.kp = options_.kp;
+  s.scale = options_.scale;
+  sim_ = std::make_unique<Simulation>(load_clip(clips_.front().file), s);  // the first clip must load
+  character_changed();
+}
+
+App::~App() = default;
+
+void App::character_changed() {
+  const pdtrack::Tracker& t = sim_->tracker();
+  simulated_meshes_ = body_meshes(t.simulated_model());
+  desired_meshes_ = body_meshes(t.trajectory_model());
+  renderer_.set_character(Renderer::Character::simulated, t.simulated_model(), simulated_meshes_);
+  renderer_.set_character(Renderer::Character::desired, t.trajectory_model(), desired_meshes_);
+  simulated_poses_.resize(simulated_meshes_.size());
+  desired_poses_.resize(desired_meshes_.size());
+  camera_snapped_ = false;
+}
+
+bool App::select_clip(int index) {
+  if (clips_.empty()) return false;
+  index = (index % int(clips_.size()) + int(clips_.size())) % int(clips_.size());
+  try {
+    sim_->replace_motion(load_clip(clips_[size_t(index)].file));
+  } catch (const std::exception& e) {
+    clip_error_ = e.what();
+    std::fprintf(stderr, "pdtrack-sandbox: %s\n", e.what());
+    return false;
+  }
+  clip_error_.clear();
+  current_clip_ = index;
+  character_changed();
+  return true;
+}
+
+void App::add_clips(const std::vector<std::filesystem::path>& files) {
+  for (const auto& f : files) clips_.push_back({f, clip_label(f)});
+  if (!files.empty()) select_clip(int(clips_.size() - files.size()));  // play the first dropped clip
+}
+
+void App::perform(Action action) {
+  switch (action) {
+    case Action::toggle_help: view_.help = !view_.help; break;
+    case Action::method_local: sim_->set_method(pdtrack::ErrorMethod::local); break;
+    case Action::method_world: sim_->set_method(pdtrack::ErrorMethod::world); break;
+    case Action::method_lincomp: sim_->set_method(pdtrack::ErrorMethod::linear_compensation); break;
+    case Action::beta_down: sim_->set_beta(std::round((sim_->settings().beta - 0.1) * 10) / 10); break;
+    case Action::beta_up: sim_->set_beta(std::round((sim_->settings().beta + 0.1) * 10) / 10); break;
+    case Action::toggle_scale:
+      sim_->set_scale(sim_->settings().scale == 1.0 ? 1.1 : 1.0);
+      character_changed();
+      break;
+    case Action::toggle_pause: view_.paused = !view_.paused; break;
+    case Action::single_tick:
+      view_.paused = true;  // a single step only makes sense on a paused clip
+      sim_->single_tick();
+      break;
+    case Action::restart: sim_->restart(); break;
+    case Action::next_clip: select_clip(current_clip_ + 1); break;
+    case Action::previous_clip: select_clip(current_clip_ - 1); break;
+    case Action::cycle_gains: {
+      const auto* it = std::find(std::begin(kp_choices), std::end(kp_choices), sim_->settings().kp);
+      sim_->set_kp(it == std::end(kp_choices) || it + 1 == std::end(kp_choices) ? kp_choices[0] : *(it + 1));
+      break;
+    }
+    case Action::save_exr: exr_pending_ = true; break;  // written after this frame's scene is drawn
+    case Action::toggle_targets: view_.targets = !view_.targets; break;
+    case Action::toggle_panel: view_.panel = !view_.panel; break;
+    case Action::reset_camera:
+      camera_.reset();
+      camera_snapped_ = false;
+      break;
+    case Action::quit: quit_ = true; break;
+  }
+}
+
+void App::click(double x, double y) {
+  int w = 0, h = 0;
+  window_.window_size(w, h);
+  if (w <= 0 || h <= 0) return;
+  const Ray ray = camera_.ray_through(x, y, w, h);
+  const auto hit = pick_body(ray, sim_->tracker().simulated_model(), simulated_meshes_, simulated_poses_);
+  if (!hit) return;
+  sim_->push(hit->body, hit->point_world_m, ray.direction_world, view_.push_impulse_ns);
+  pushed_body_ = hit->body;
+}
+
+void App::print_status(const std::string& event) const {
+  // One machine-readable line per scripted event; the tests read it. The
+  // method is the one the panel shows (reported_method).
+  std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld\n", frame_,
+              event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
+              sim_->settings().beta, sim_->settings().kp, view_.paused ? 1 : 0, sim_->ticks());
+  std::fflush(stdout);
+}
+
+void App::save_exr() {
+  exr_pending_ = false;
+  const ExrFrame frame = renderer_.read_scene_frame();
+  std::error_code ec;
+  std::filesystem::create_directories(options_.capture_dir, ec);
+  char name[160];
+  std::snprintf(name, sizeof name, "pdtrack-%s-%s-t%.2f-f%lld.exr", std::filesystem::path(clips_[size_t(current_clip_)].label).stem().c_str(),
+                reported_method(*sim_).c_str(), sim_->clip_time_s(), frame_);
+  const std::filesystem::path file = options_.capture_dir / name;
+  try {
+    write_exr(file, frame);
+    last_capture_ = file.string();
+    std::printf("capture %s %dx%d\n", file.c_str(), frame.width, frame.height);
+    std::fflush(stdout);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdtrack-sandbox: %s\n", e.what());
+  }
+}
+
+void App::render_frame(double elapsed_s) {
+  int fb_w = 0, fb_h = 0;
+  window_.framebuffer_size(fb_w, fb_h);
+  // Paused: show the current state itself, not a blend towards it.
+  const double alpha = view_.paused ? 1.0 : sim_->interpolation_alpha();
+  sim_->simulated_poses(alpha, simulated_poses_);
+  sim_->desired_poses(alpha, desired_poses_);
+
+  if (view_.follow) {
+    // The camera follows the desired pelvis on the ground plane, eased so
+    // that the clip's root motion does not shake the view.
+    const glm::dvec3 pelvis = desired_poses_[pdtrack::pelvis].origin_world_m;
+    const glm::dvec3 goal(pelvis.x, pelvis.y, 0.95);
+    const glm::dvec3 eased = goal + (camera_.follow_point_world_m() - goal) * std::exp(-3.0 * elapsed_s);
+    camera_.set_follow_point(camera_snapped_ ? eased : goal);
+    camera_snapped_ = true;
+  }
+  if (!sim_->pushing()) pushed_body_ = -1;
+
+  SceneView v;
+  v.view_from_world = camera_.view_from_world();
+  v.clip_from_view = camera_.clip_from_view(fb_h > 0 ? double(fb_w) / fb_h : 1.0);
+  v.eye_world_m = glm::vec3(camera_.eye_world_m());
+  v.near_m = camera_.near_m();
+  v.far_m = camera_.far_m();
+  v.simulated_poses = simulated_poses_;
+  v.desired_poses = desired_poses_;
+  v.show_simulated = view_.simulated;
+  v.show_desired = view_.desired;
+  v.show_shadows = view_.shadows;
+  if (view_.targets && sim_->settings().method == pdtrack::ErrorMethod::linear_compensation)
+    v.compensation = sim_->tracker().compensation();
+  v.highlighted_body = pushed_body_;
+  renderer_.render(v, fb_w, fb_h);
+  if (exr_pending_) save_exr();
+}
+
+int App::run() {
+  using clock = std::chrono::steady_clock;
+  const bool bounded = options_.frames > 0;
+  // A bounded run is deterministic: each frame advances a fixed time (one
+  // tick unless --frame-dt), however slowly software GL draws it.
+  const double fixed_dt = options_.frame_dt_s > 0 ? options_.frame_dt_s : (bounded ? 0.01 : 0.0);
+  auto last = clock::now();
+  Rgba8Image screenshot;
+  while (!quit_ && !window_.should_close()) {
+    window_.poll_events();
+    while (next_scripted_ < script_.size() && script_[next_scripted_].frame <= frame_) {
+      input_.on_key(script_[next_scripted_].glfw_key, 0);  // the real keys' handler
+      print_status(script_[next_scripted_].name);
+      ++next_scripted_;
+    }
+    const auto now = clock::now();
+    const double wall_s = std::chrono::duration<double>(now - last).count();
+    last = now;
+    frames_per_s_ = frames_per_s_ == 0 ? 1.0 / std::max(wall_s, 1e-6) : 0.95 * frames_per_s_ + 0.05 / std::max(wall_s, 1e-6);
+    // A long stall (a dragged window, a breakpoint) is not physics time.
+    const double elapsed_s = fixed_dt > 0 ? fixed_dt : std::min(wall_s, 0.25);
+    if (!view_.paused) sim_->advance(elapsed_s);
+    const RealTimeReport& rt = sim_->real_time();
+    if (!bounded && !rt.real_time && !reported_slow_)
+      std::fprintf(stderr, "pdtrack-sandbox: not real time: %d ticks dropped in the last second, %.2f ms per tick\n",
+                   rt.ticks_dropped, rt.physics_ms_per_tick);
+    reported_slow_ = !rt.real_time;
+
+    render_frame(elapsed_s);
+    const bool last_frame = bounded && frame_ + 1 >= options_.frames;
+    if (last_frame && !options_.screenshot.empty() && !options_.screenshot_with_ui) screenshot = renderer_.read_scene_colour();
+
+    ui_.begin_frame();
+    PanelContext ctx;
+    ctx.clips = clips_;
+    ctx.current_clip = current_clip_;
+    ctx.clip_error = clip_error_;
+    ctx.last_capture = last_capture_;
+    ctx.kp_choices = kp_choices;
+    ctx.frames_per_s = frames_per_s_;
+    const PanelRequests req = ui_.draw(*sim_, view_, ctx);
+    ui_.end_frame();
+    if (last_frame && !options_.screenshot.empty() && options_.screenshot_with_ui) {
+      int w = 0, h = 0;
+      window_.framebuffer_size(w, h);
+      screenshot = renderer_.read_window(w, h);
+    }
+    gl_check_.end_frame(frame_);
+    window_.swap_buffers();
+
+    if (req.select_clip >= 0) select_clip(req.select_clip);
+    if (req.scale) {
+      sim_->set_scale(*req.scale);
+      character_changed();
+    }
+    if (req.restart) sim_->restart();
+    if (req.save_exr) exr_pending_ = true;
+    ++frame_;
+    if (bounded && frame_ >= options_.frames) break;
+  }
+  if (!options_.screenshot.empty() && screenshot.width > 0) {
+    write_png(options_.screenshot, screenshot);
+    std::printf("screenshot %s %dx%d\n", options_.screenshot.c_str(), screenshot.width, screenshot.height);
+  }
+  std::printf("done frames %lld ticks %lld method %s clip_time %.2f gl_errors %d divergences %d\n", frame_,
+              sim_->ticks(), reported_method(*sim_).c_str(), sim_->clip_time_s(), gl_check_.errors(),
+              sim_->tracker().status().divergence_events);
+  if (options_.check_gl && gl_check_.errors() > 0) {
+    std::fprintf(stderr, "pdtrack-sandbox: %d GL errors\n", gl_check_.errors());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace sandbox

@@ -1,0 +1,74 @@
+#include "input.hpp"
+
+#include <GLFW/glfw3.h>
+
+#include <cmath>
+
+namespace sandbox {
+
+std::span<const KeyBinding> key_bindings() {
+  static const KeyBinding table[] = {
+      {GLFW_KEY_H, Action::toggle_help, "H", "show / hide this help"},
+      {GLFW_KEY_1, Action::method_local, "1", "Local Space error"},
+      {GLFW_KEY_2, Action::method_world, "2", "World Space error"},
+      {GLFW_KEY_3, Action::method_lincomp, "3", "Linear Compensation error"},
+      {GLFW_KEY_LEFT_BRACKET, Action::beta_down, "[", "beta - 0.1 (Linear Compensation)"},
+      {GLFW_KEY_RIGHT_BRACKET, Action::beta_up, "]", "beta + 0.1"},
+      {GLFW_KEY_S, Action::toggle_scale, "S", "model scale 1.0 <-> 1.1 (rebuilds the character)"},
+      {GLFW_KEY_SPACE, Action::toggle_pause, "Space", "pause / run"},
+      {GLFW_KEY_PERIOD, Action::single_tick, ".", "one physics tick (10 ms)"},
+      {GLFW_KEY_R, Action::restart, "R", "restart the clip"},
+      {GLFW_KEY_N, Action::next_clip, "N", "next clip"},
+      {GLFW_KEY_P, Action::previous_clip, "P", "previous clip"},
+      {GLFW_KEY_G, Action::cycle_gains, "G", "cycle the gains kp (kv = 2 sqrt kp)"},
+      {GLFW_KEY_F12, Action::save_exr, "F12", "save the frame as OpenEXR (colour + depth)"},
+      {GLFW_KEY_T, Action::toggle_targets, "T", "show Linear Compensation targets z_i, theta'_i"},
+      {GLFW_KEY_TAB, Action::toggle_panel, "Tab", "show / hide the panel"},
+      {GLFW_KEY_C, Action::reset_camera, "C", "reset the camera"},
+      {GLFW_KEY_ESCAPE, Action::quit, "Esc", "quit"},
+  };
+  return table;
+}
+
+void Input::on_key(int glfw_key, int) {
+  for (const KeyBinding& b : key_bindings())
+    if (b.glfw_key == glfw_key) {
+      controls_.perform(b.action);
+      return;
+    }
+}
+
+void Input::on_mouse_button(int button, bool pressed, double x, double y) {
+  if (pressed) {
+    drag_ = button == GLFW_MOUSE_BUTTON_LEFT ? Drag::orbit : Drag::pan;
+    last_x_ = press_x_ = x;
+    last_y_ = press_y_ = y;
+    moved_ = false;
+    return;
+  }
+  // A left press and release within a few pixels is a click, not an orbit.
+  if (drag_ == Drag::orbit && button == GLFW_MOUSE_BUTTON_LEFT && !moved_) controls_.click(x, y);
+  drag_ = Drag::none;
+}
+
+void Input::on_cursor(double x, double y) {
+  const double dx = x - last_x_, dy = y - last_y_;
+  last_x_ = x;
+  last_y_ = y;
+  if (drag_ == Drag::none) return;
+  if (std::hypot(x - press_x_, y - press_y_) > 4.0) moved_ = true;
+  if (!moved_) return;
+  if (drag_ == Drag::orbit) {
+    camera_.orbit(dx, dy);
+  } else {
+    int w = 0, h = 0;
+    window_.window_size(w, h);
+    camera_.pan(dx, dy, double(h));
+  }
+}
+
+void Input::on_scroll(double steps) { camera_.zoom(steps); }
+
+void Input::on_drop(const std::vector<std::filesystem::path>& files) { controls_.add_clips(files); }
+
+}  // namespace sandbox

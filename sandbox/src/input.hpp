@@ -1,0 +1,74 @@
+#pragma once
+// What keys and the mouse do. One table binds keys to actions (the help
+// panel lists the same table); real and scripted key presses both enter
+// through on_key. Mouse: left drag orbits, right or middle drag pans, the
+// wheel zooms, a left click without a drag pushes the body under the cursor.
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "camera.hpp"
+#include "window.hpp"
+
+namespace sandbox {
+
+enum class Action {
+  toggle_help,
+  method_local,
+  method_world,
+  method_lincomp,
+  beta_down,
+  beta_up,
+  toggle_scale,
+  toggle_pause,
+  single_tick,
+  restart,
+  next_clip,
+  previous_clip,
+  cycle_gains,
+  save_exr,
+  toggle_targets,
+  toggle_panel,
+  reset_camera,
+  quit,
+};
+
+struct KeyBinding {
+  int glfw_key;
+  Action action;
+  const char* key_label;
+  const char* description;
+};
+
+std::span<const KeyBinding> key_bindings();
+
+// What the input drives: the sandbox application.
+class Controls {
+ public:
+  virtual ~Controls() = default;
+  virtual void perform(Action action) = 0;
+  virtual void click(double x_px, double y_px) = 0;  // window coordinates, origin top-left
+  virtual void add_clips(const std::vector<std::filesystem::path>& files) = 0;
+};
+
+class Input final : public InputSink {
+ public:
+  Input(Controls& controls, OrbitCamera& camera, const Window& window) : controls_(controls), camera_(camera), window_(window) {}
+
+  void on_key(int glfw_key, int mods) override;
+  void on_mouse_button(int button, bool pressed, double x_px, double y_px) override;
+  void on_cursor(double x_px, double y_px) override;
+  void on_scroll(double steps) override;
+  void on_drop(const std::vector<std::filesystem::path>& files) override;
+
+ private:
+  enum class Drag { none, orbit, pan };
+  Controls& controls_;
+  OrbitCamera& camera_;
+  const Window& window_;
+  Drag drag_ = Drag::none;
+  double last_x_ = 0, last_y_ = 0, press_x_ = 0, press_y_ = 0;
+  bool moved_ = false;
+};
+
+}  // namespace sandbox

@@ -1,0 +1,64 @@
+#include "key_script.hpp"
+
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <stdexcept>
+
+namespace sandbox {
+
+std::optional<int> glfw_key_from_name(std::string_view name) {
+  std::string n(name);
+  for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (n.size() == 1) {
+    const char c = n[0];
+    if (c >= '0' && c <= '9') return GLFW_KEY_0 + (c - '0');
+    if (c >= 'a' && c <= 'z') return GLFW_KEY_A + (c - 'a');
+    if (c == '.') return GLFW_KEY_PERIOD;
+    if (c == '[') return GLFW_KEY_LEFT_BRACKET;
+    if (c == ']') return GLFW_KEY_RIGHT_BRACKET;
+  }
+  if (n.size() >= 2 && n[0] == 'f') {
+    int k = 0;
+    const auto [end, ec] = std::from_chars(n.data() + 1, n.data() + n.size(), k);
+    if (ec == std::errc() && end == n.data() + n.size() && k >= 1 && k <= 12) return GLFW_KEY_F1 + (k - 1);
+  }
+  if (n == "space") return GLFW_KEY_SPACE;
+  if (n == "period") return GLFW_KEY_PERIOD;
+  if (n == "bracketleft") return GLFW_KEY_LEFT_BRACKET;
+  if (n == "bracketright") return GLFW_KEY_RIGHT_BRACKET;
+  if (n == "escape") return GLFW_KEY_ESCAPE;
+  return std::nullopt;
+}
+
+std::vector<ScriptedKey> parse_key_script(std::string_view script) {
+  std::vector<ScriptedKey> keys;
+  size_t pos = 0;
+  while (pos < script.size()) {
+    size_t comma = script.find(',', pos);
+    if (comma == std::string_view::npos) comma = script.size();
+    const std::string_view entry = script.substr(pos, comma - pos);
+    pos = comma + 1;
+    if (entry.empty()) continue;
+    // The last '@' splits: the key name may itself be '@'-free, the frame never is.
+    const size_t at = entry.rfind('@');
+    if (at == std::string_view::npos || at == 0)
+      throw std::invalid_argument("--keys: '" + std::string(entry) + "' is not KEY@FRAME");
+    ScriptedKey k;
+    k.name = std::string(entry.substr(0, at));
+    const std::string_view frame = entry.substr(at + 1);
+    const auto [end, ec] = std::from_chars(frame.data(), frame.data() + frame.size(), k.frame);
+    if (ec != std::errc() || end != frame.data() + frame.size() || k.frame < 0)
+      throw std::invalid_argument("--keys: '" + std::string(entry) + "': the frame must be a whole number >= 0");
+    const auto code = glfw_key_from_name(k.name);
+    if (!code) throw std::invalid_argument("--keys: '" + std::string(entry) + "': unknown key '" + k.name + "'");
+    k.glfw_key = *code;
+    keys.push_back(k);
+  }
+  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  return keys;
+}
+
+}  // namespace sandbox

@@ -1,0 +1,25 @@
+#pragma once
+// Scripted key presses for headless runs: "2@50,3@100,F12@120" presses 2 at
+// frame 50, 3 at frame 100 and F12 at frame 120. Each press is delivered to
+// the same handler a real key goes to (input.hpp).
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sandbox {
+
+struct ScriptedKey {
+  int frame = 0;     // delivered before frame `frame` advances the simulation (0-based)
+  int glfw_key = 0;  // a GLFW_KEY_* code
+  std::string name;  // as written in the script
+};
+
+// Key names: a digit or letter, F1..F12, "space", "period" (or "."),
+// "[", "]" (or "bracketleft", "bracketright"), "escape". Case-insensitive.
+std::optional<int> glfw_key_from_name(std::string_view name);
+
+// Throws std::invalid_argument naming the bad entry. Sorted by frame, stable.
+std::vector<ScriptedKey> parse_key_script(std::string_view script);
+
+}  // namespace sandbox

@@ -1,0 +1,43 @@
+#include "options.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace sandbox {
+
+std::optional<int> parse_options(int argc, char** argv, Options& o) {
+  CLI::App app{"pdtrack-sandbox: watch the three state-error methods track motion capture, live"};
+  std::string method = "local", reference = "world";
+  o.data_dir = PDTRACK_SANDBOX_DATA_DIR;
+  app.add_option("motions", o.motions, "BVH / DeepMimic / keyframe clips for the picker (default: the project's default motion)");
+  app.add_option("--frames", o.frames, "run this many frames, then exit 0 (headless use)")->check(CLI::NonNegativeNumber);
+  app.add_option("--screenshot", o.screenshot, "save the last frame as this PNG (with --frames)");
+  app.add_flag("--screenshot-ui", o.screenshot_with_ui, "include the panel in the screenshot");
+  app.add_option("--method", method, "local | world | lincomp")->check(CLI::IsMember({"local", "world", "lincomp", "linear_compensation"}));
+  app.add_option("--reference", reference, "World method's reference frame: world | root")->check(CLI::IsMember({"world", "root"}));
+  app.add_option("--scale", o.scale, "the simulated model's kinematic scale (paper: 1.0, 1.1)")->check(CLI::Range(0.5, 2.0));
+  app.add_option("--beta", o.beta, "Linear Compensation weight beta")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--kp", o.kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
+  app.add_option("--keys", o.keys, "scripted keys KEY@FRAME,... e.g. \"2@50,3@100,F12@110\"");
+  app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
+  app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
+  app.add_option("--data", o.data_dir, "the project's data folder (for the default motion)");
+  app.add_option("--capture-dir", o.capture_dir, "folder for F12's EXR files");
+  app.add_flag("--check-gl", o.check_gl, "count GL errors (debug output + glGetError per frame); exit 3 if any");
+  app.add_option("--frame-dt", o.frame_dt_s, "simulated seconds per frame (default: wall clock; with --frames one 10 ms tick)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--hide-panel", o.hide_panel, "start with the panel hidden (Tab)");
+  app.add_flag("--targets", o.show_targets, "show Linear Compensation's targets (T)");
+  bool no_vsync = false;
+  app.add_flag("--no-vsync", no_vsync, "do not wait for the display's refresh");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  o.method = pdtrack::parse_error_method(method);
+  o.reference = pdtrack::parse_reference_frame(reference);
+  o.vsync = !no_vsync && o.frames == 0;  // a bounded run goes as fast as it can
+  return std::nullopt;
+}
+
+}  // namespace sandbox

@@ -1,0 +1,36 @@
+#pragma once
+// The command line (CLI11): interactive by default; --frames N makes a
+// bounded, deterministic run for tests and screenshots (docs/sandbox.md).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pdtrack/state_error.hpp"
+
+namespace sandbox {
+
+struct Options {
+  std::vector<std::filesystem::path> motions;  // clips for the picker; none: the project's default motion
+  int frames = 0;                              // 0: run until the window closes
+  std::filesystem::path screenshot;            // PNG of the last frame (with --frames)
+  bool screenshot_with_ui = false;
+  pdtrack::ErrorMethod method = pdtrack::ErrorMethod::local;
+  pdtrack::ReferenceFrame reference = pdtrack::ReferenceFrame::world;
+  double scale = 1.0, beta = 1.0, kp = 200.0;
+  std::string keys;                            // scripted keys "2@50,3@100"
+  int width = 1280, height = 720;
+  std::filesystem::path data_dir;              // the project's data/ (default motion)
+  std::filesystem::path capture_dir = ".";     // where F12 writes
+  bool check_gl = false;                       // fail (exit 3) on any GL error
+  double frame_dt_s = 0;                       // simulated seconds per frame; 0: the wall clock (with --frames: one tick)
+  bool hide_panel = false;
+  bool show_targets = false;
+  bool vsync = true;
+};
+
+// Parses argv; returns an exit code when the program should stop now
+// (--help, a bad argument), else nullopt.
+std::optional<int> parse_options(int argc, char** argv, Options& options);
+
+}  // namespace sandbox

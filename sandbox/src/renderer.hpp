@@ -1,0 +1,86 @@
+#pragma once
+// Draws the scene with OpenGL 3.3 core: ground, grid, planar shadows, the
+// simulated character (red), the desired one (a white ghost, as the paper's
+// Figure 4) and Linear Compensation's targets. Renders into its own
+// multisampled framebuffer, resolves it (the capture reads that, without
+// the UI) and copies it to the window, where the UI is drawn on top.
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "image_files.hpp"
+#include "meshes.hpp"
+#include "pdtrack/kinematics.hpp"
+#include "pdtrack/model.hpp"
+#include "pdtrack/state_error.hpp"
+
+namespace sandbox {
+
+struct SceneView {
+  glm::mat4 view_from_world{1.0f}, clip_from_view{1.0f};
+  glm::vec3 eye_world_m{0.0f};
+  double near_m = 0.05, far_m = 60.0;
+  std::span<const pdtrack::BodyPose> simulated_poses, desired_poses;
+  bool show_simulated = true, show_desired = true, show_shadows = true;
+  // Linear Compensation: z_i as points, 0theta'_i as axes at the desired origins.
+  std::span<const pdtrack::CompensationTarget> compensation;
+  int highlighted_body = -1;  // a body being pushed
+};
+
+class Renderer {
+ public:
+  enum class Character { simulated, desired };
+
+  Renderer();  // a current GL 3.3 core context
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // One mesh per body, in each body's solid frame; `model` places them.
+  void set_character(Character which, const pdtrack::Model& model, std::span<const Mesh> body_meshes);
+
+  // Draws into the offscreen target of this size and copies it to the window.
+  void render(const SceneView& view, int width_px, int height_px);
+
+  // The last rendered scene (no UI): display colours, and the EXR frame
+  // (linear colour, eye-space depth in metres).
+  Rgba8Image read_scene_colour() const;
+  ExrFrame read_scene_frame() const;
+  // The window's back buffer as it is now (scene and UI).
+  Rgba8Image read_window(int width_px, int height_px) const;
+
+ private:
+  struct GpuMesh {
+    unsigned vao = 0, vbo = 0, ebo = 0;
+    int index_count = 0;
+  };
+  struct CharacterMeshes {
+    const pdtrack::Model* model = nullptr;
+    std::vector<GpuMesh> bodies;
+  };
+  GpuMesh upload(const Mesh& mesh);
+  void release(GpuMesh& mesh);
+  void ensure_targets(int width_px, int height_px);
+  void release_targets();
+  void set_model(const glm::mat4& world_from_model);
+  void set_colour(glm::vec3 linear_rgb, float alpha, bool lit);
+  void draw(const GpuMesh& mesh);
+  void draw_character(const CharacterMeshes& c, std::span<const pdtrack::BodyPose> poses, const glm::mat4& pre = glm::mat4(1.0f));
+  void draw_compensation(const SceneView& view);
+
+  unsigned program_ = 0;
+  int u_clip_from_world_ = -1, u_world_from_model_ = -1, u_normal_ = -1, u_colour_ = -1, u_lit_ = -1,
+      u_eye_ = -1, u_light_ = -1;
+  CharacterMeshes simulated_, desired_;
+  GpuMesh ground_, cylinder_, sphere_;
+  unsigned grid_vao_ = 0, grid_vbo_ = 0;
+  int grid_vertex_count_ = 0;
+  // Offscreen targets: multisampled colour + depth/stencil, and their resolve.
+  int target_width_ = 0, target_height_ = 0, samples_ = 4;
+  unsigned msaa_fbo_ = 0, msaa_colour_ = 0, msaa_depth_ = 0;
+  unsigned resolve_fbo_ = 0, resolve_colour_ = 0, resolve_depth_ = 0;
+  double last_near_m_ = 0.05, last_far_m_ = 60.0;
+};
+
+}  // namespace sandbox

@@ -1,0 +1,204 @@
+#include "ui_panel.hpp"
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "input.hpp"
+#include "window.hpp"
+
+namespace sandbox {
+
+namespace {
+
+// ImGui 1.86 has no SeparatorText.
+void section(const char* title) {
+  ImGui::Separator();
+  ImGui::TextDisabled("%s", title);
+}
+
+}  // namespace
+
+std::string reported_method(const Simulation& s) {
+  return std::string(pdtrack::to_string(s.tracker().options().error.method));
+}
+
+UiPanel::UiPanel(Window& window) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working folder
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 4.0f;
+  ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  window.set_ui_captures_input([] { return ImGui::GetIO().WantCaptureMouse; },
+                               [] { return ImGui::GetIO().WantCaptureKeyboard; });
+}
+
+UiPanel::~UiPanel() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+}
+
+void UiPanel::begin_frame() {
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+}
+
+void UiPanel::end_frame() {
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+void UiPanel::draw_help(ViewToggles& view) {
+  if (!view.help) return;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 10, vp->WorkPos.y + 10), ImGuiCond_Always,
+                          ImVec2(1, 0));
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::Begin("Help (H)", &view.help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+  if (ImGui::BeginTable("keys", 2)) {
+    for (const KeyBinding& b : key_bindings()) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(b.key_label);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(b.description);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Separator();
+  ImGui::TextUnformatted("left drag: orbit   right/middle drag: pan   wheel: zoom");
+  ImGui::TextUnformatted("left click on a body: push it (size in the panel)");
+  ImGui::TextUnformatted("drop BVH / DeepMimic files on the window to add clips");
+  ImGui::End();
+}
+
+PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelContext& ctx) {
+  PanelRequests req;
+  draw_help(view);
+  if (!view.panel) return req;
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::Begin("pdtrack", &view.panel, ImGuiWindowFlags_NoSavedSettings);
+
+  // Clip picker.
+  const char* current = ctx.clips.empty() ? "(none)" : ctx.clips[size_t(ctx.current_clip)].label.c_str();
+  if (ImGui::BeginCombo("clip", current)) {
+    for (int k = 0; k < int(ctx.clips.size()); ++k)
+      if (ImGui::Selectable(ctx.clips[size_t(k)].label.c_str(), k == ctx.current_clip)) req.select_clip = k;
+    ImGui::EndCombo();
+  }
+  if (!ctx.clip_error.empty()) ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "%s", ctx.clip_error.c_str());
+  const auto& tracker = sim.tracker();
+  ImGui::Text("clip time %.2f / %.2f s   frame %d", sim.clip_time_s(), tracker.trajectory().duration_s(), tracker.frame());
+  const RealTimeReport& rt = sim.real_time();
+  if (view.paused)
+    ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "paused (Space)");
+  else if (rt.real_time)
+    ImGui::Text("real time: %d ticks/s, %.2f ms/tick, %.0f fps", rt.ticks_run, rt.physics_ms_per_tick, ctx.frames_per_s);
+  else
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "NOT real time: %d ticks dropped/s, %.2f ms/tick", rt.ticks_dropped,
+                       rt.physics_ms_per_tick);
+  if (tracker.status().divergence_events > 0)
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "divergences: %d", tracker.status().divergence_events);
+
+  section("controller");
+  ImGui::Text("method: %s", reported_method(sim).c_str());
+  int method = int(sim.settings().method);
+  bool changed = ImGui::RadioButton("Local", &method, int(pdtrack::ErrorMethod::local));
+  ImGui::SameLine();
+  changed |= ImGui::RadioButton("World", &method, int(pdtrack::ErrorMethod::world));
+  ImGui::SameLine();
+  changed |= ImGui::RadioButton("Lin. Comp.", &method, int(pdtrack::ErrorMethod::linear_compensation));
+  if (changed) sim.set_method(pdtrack::ErrorMethod(method));
+  float beta = float(sim.settings().beta);
+  if (ImGui::SliderFloat("beta", &beta, 0.0f, 1.0f, "%.2f")) sim.set_beta(beta);
+  int reference = int(sim.settings().reference);
+  const char* references[] = {"world (l = 0)", "root (l = 1)"};
+  if (ImGui::Combo("reference", &reference, references, 2)) sim.set_reference(pdtrack::ReferenceFrame(reference));
+  char kp_label[64];
+  std::snprintf(kp_label, sizeof kp_label, "kp %.0f, kv %.2f", sim.settings().kp, 2 * std::sqrt(sim.settings().kp));
+  if (ImGui::BeginCombo("gains", kp_label)) {
+    for (double kp : ctx.kp_choices) {
+      char l[32];
+      std::snprintf(l, sizeof l, "kp %.0f", kp);
+      if (ImGui::Selectable(l, kp == sim.settings().kp)) sim.set_kp(kp);
+    }
+    ImGui::EndCombo();
+  }
+  bool scaled = sim.settings().scale != 1.0;
+  if (ImGui::Checkbox("model scale 1.1", &scaled)) req.scale = scaled ? 1.1 : 1.0;
+  ImGui::SameLine();
+  ImGui::Text("(now %.2f)", sim.settings().scale);
+  ImGui::SliderFloat("push (N s)", &view.push_impulse_ns, 0.0f, 200.0f, "%.0f");
+
+  section("view");
+  ImGui::Checkbox("simulated", &view.simulated);
+  ImGui::SameLine();
+  ImGui::Checkbox("desired", &view.desired);
+  ImGui::SameLine();
+  ImGui::Checkbox("shadows", &view.shadows);
+  ImGui::Checkbox("targets z, theta' (T)", &view.targets);
+  ImGui::SameLine();
+  ImGui::Checkbox("follow", &view.follow);
+  if (ImGui::Button(view.paused ? "run" : "pause")) view.paused = !view.paused;
+  ImGui::SameLine();
+  if (ImGui::Button("restart")) req.restart = true;
+  ImGui::SameLine();
+  if (ImGui::Button("reset stats")) sim.errors().reset();
+  ImGui::SameLine();
+  if (ImGui::Button("save EXR")) req.save_exr = true;
+  if (!ctx.last_capture.empty()) ImGui::TextDisabled("saved %s", ctx.last_capture.c_str());
+
+  section("tracking error (per tick, mean over bodies)");
+  const ErrorMonitor& e = sim.errors();
+  struct Plot {
+    ErrorMonitor::Series series;
+    const char* label;
+    const char* unit;
+  };
+  const Plot plots[] = {{ErrorMonitor::linear_all, "linear all", "cm"},
+                        {ErrorMonitor::linear_leaf, "linear leaf", "cm"},
+                        {ErrorMonitor::angular_all, "angular all", "deg"},
+                        {ErrorMonitor::angular_leaf, "angular leaf", "deg"}};
+  for (const Plot& p : plots) {
+    e.history(p.series).read(plot_buffer_);
+    char overlay[48];
+    std::snprintf(overlay, sizeof overlay, "%.2f %s", plot_buffer_.empty() ? 0.0f : plot_buffer_.back(), p.unit);
+    ImGui::PlotLines(p.label, plot_buffer_.data(), int(plot_buffer_.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 42));
+  }
+  ImGui::Text("since the last change: %lld ticks", e.ticks());
+  if (ImGui::BeginTable("stats", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
+    for (const char* h : {"", "mean ang", "mean lin", "max ang", "max lin"}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    const std::pair<const char*, std::pair<ErrorMonitor::Series, ErrorMonitor::Series>> rows[] = {
+        {"all", {ErrorMonitor::angular_all, ErrorMonitor::linear_all}},
+        {"leaf", {ErrorMonitor::angular_leaf, ErrorMonitor::linear_leaf}}};
+    for (const auto& [name, s] : rows) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(name);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f deg", e.stat(s.first).mean());
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f cm", e.stat(s.second).mean());
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f deg", e.stat(s.first).max);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f cm", e.stat(s.second).max);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("H: help");
+  ImGui::End();
+  return req;
+}
+
+}  // namespace sandbox

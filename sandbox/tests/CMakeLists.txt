@@ -1,0 +1,65 @@
+# Sandbox tests. The core test needs no display; the others run the real
+# program in a real window under Xvfb (software GL) and check what it wrote
+# with pdtrack-sandbox-check. Kept short: 640x360, few frames.
+find_package(GTest REQUIRED)
+
+add_executable(test_sandbox_core test_sandbox_core.cpp)
+target_compile_options(test_sandbox_core PRIVATE -Wall -Wextra)
+target_link_libraries(test_sandbox_core PRIVATE pdtrack_sandbox_core GTest::gtest_main)
+add_test(NAME sandbox_core COMMAND test_sandbox_core)
+
+add_executable(pdtrack_sandbox_check check_capture.cpp)
+target_compile_options(pdtrack_sandbox_check PRIVATE -Wall -Wextra)
+target_link_libraries(pdtrack_sandbox_check PRIVATE pdtrack_sandbox_core)
+
+find_program(XVFB_RUN xvfb-run)
+if(NOT XVFB_RUN)
+  message(STATUS "pdtrack: xvfb-run not found, the sandbox's window tests are not registered")
+  return()
+endif()
+
+set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(_run bash ${CMAKE_CURRENT_SOURCE_DIR}/run_sandbox.sh $<TARGET_FILE:pdtrack_sandbox> ${_work})
+set(_check $<TARGET_FILE:pdtrack_sandbox_check>)
+set(_window --width 640 --height 360)
+
+# 120 frames of each method at scale 1.1 (as the paper's Figure 4): both
+# characters show (red simulated, white desired: a larger character cannot
+# coincide with the desired one), and Linear Compensation's picture differs
+# from the others'. (Local and World differ little on a model that inverse
+# dynamics tracks this well, so their pictures are not required to differ.)
+foreach(method local world lincomp)
+  add_test(NAME sandbox_screenshot_${method}
+    COMMAND ${_run} screenshot_${method} --frames 120 ${_window} --method ${method} --scale 1.1 --hide-panel
+            --screenshot ${_work}/screenshot_${method}.png)
+  add_test(NAME sandbox_screenshot_${method}_colours
+    COMMAND ${_check} colours ${_work}/screenshot_${method}.png 1500 60)
+  set_tests_properties(sandbox_screenshot_${method} PROPERTIES FIXTURES_SETUP screenshot_${method} TIMEOUT 120)
+  set_tests_properties(sandbox_screenshot_${method}_colours PROPERTIES FIXTURES_REQUIRED screenshot_${method})
+endforeach()
+foreach(other local world)
+  add_test(NAME sandbox_screenshots_differ_lincomp_${other}
+    COMMAND ${_check} differ ${_work}/screenshot_lincomp.png ${_work}/screenshot_${other}.png 200)
+  set_tests_properties(sandbox_screenshots_differ_lincomp_${other} PROPERTIES
+    FIXTURES_REQUIRED "screenshot_lincomp;screenshot_${other}")
+endforeach()
+
+# Live switching by scripted keys: the reported method follows, the clip time goes on.
+add_test(NAME sandbox_key_switching
+  COMMAND ${_run} keys --frames 110 ${_window} --keys "2@40,3@80,1@100"
+          --expect-status "${_check} status @LOG@ 40:world 80:lincomp 100:local")
+
+# F12 writes an EXR of the window's size with finite colour and depth.
+add_test(NAME sandbox_exr_capture
+  COMMAND ${_run} exr --frames 40 ${_window} --keys "F12@30" --capture-dir ${_work}/exr
+          --expect-exr "${_check} exr @EXR@ 640 360")
+
+# No GL error over 600 frames (debug output + glGetError each frame).
+add_test(NAME sandbox_no_gl_errors
+  COMMAND ${_run} gl --frames 600 ${_window} --check-gl --targets --method lincomp --keys "S@200,2@300,N@400,R@500")
+
+set_tests_properties(sandbox_key_switching sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
+
+# One Xvfb at a time: concurrent `xvfb-run -a` can race for a display number.
+set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp
+  sandbox_key_switching sandbox_exr_capture sandbox_no_gl_errors PROPERTIES RESOURCE_LOCK xvfb)

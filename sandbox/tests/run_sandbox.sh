@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Runs pdtrack-sandbox in a real window under Xvfb (Mesa's software GL) and
+# then the given checks on what it wrote. Fails if the run or a check fails.
+#   run_sandbox.sh SANDBOX WORK_DIR NAME [SANDBOX ARGS...]
+#       [--expect-status "CHECK ... @LOG@ ..."]   @LOG@: the run's stdout
+#       [--expect-exr "CHECK ... @EXR@ ..."]      @EXR@: the file F12 wrote
+set -euo pipefail
+sandbox=$1 work=$2 name=$3
+shift 3
+mkdir -p "$work"
+args=() expect_status="" expect_exr="" capture_dir="" screenshot=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --expect-status) expect_status=$2; shift 2 ;;
+    --expect-exr) expect_exr=$2; shift 2 ;;
+    *)
+      [ "$1" = --capture-dir ] && capture_dir=$2
+      [ "$1" = --screenshot ] && screenshot=$2
+      args+=("$1"); shift ;;
+  esac
+done
+# No stale output from an earlier run may pass a check.
+log="$work/$name.log"
+rm -f "$log" ${screenshot:+"$screenshot"}
+[ -n "$capture_dir" ] && rm -rf "$capture_dir"
+
+status=0
+xvfb-run -a -s "-screen 0 1280x720x24" "$sandbox" "${args[@]}" >"$log" 2>"$work/$name.err" || status=$?
+cat "$log"
+cat "$work/$name.err" >&2
+if [ $status -ne 0 ]; then
+  echo "FAIL: pdtrack-sandbox exited with $status" >&2
+  exit 1
+fi
+if [ -n "$expect_status" ]; then
+  ${expect_status//@LOG@/$log}
+fi
+if [ -n "$expect_exr" ]; then
+  exr=$(sed -n 's/^capture \([^ ]*\) .*/\1/p' "$log" | head -n 1)
+  if [ -z "$exr" ]; then
+    echo "FAIL: no 'capture FILE' line: F12 wrote nothing" >&2
+    exit 1
+  fi
+  ${expect_exr//@EXR@/$exr}
+fi
