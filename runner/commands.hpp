@@ -12,5 +12,6 @@ Action add_model_command(CLI::App& app);
 Action add_motion_command(CLI::App& app);
 Action add_eval_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
+Action add_stress_command(CLI::App& app);
 
 }  // namespace pdtrack::cli

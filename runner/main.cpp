@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   remember(pdtrack::cli::add_motion_command(app));
   remember(pdtrack::cli::add_eval_command(app));
   remember(pdtrack::cli::add_sweep_command(app));
+  remember(pdtrack::cli::add_stress_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

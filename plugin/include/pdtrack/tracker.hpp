@@ -7,6 +7,7 @@
 //   pdtrack::Tracker tracker(world, pdtrack::load_motion("data/motions/default_punch_kick.json"));
 //   tracker.set_method(pdtrack::ErrorMethod::linear_compensation);
 //   while (game_runs) world.advance(frame_seconds);                // the tracker runs every tick
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -31,14 +32,41 @@ struct TrackerOptions {
   double model_error_fraction = 0.0;  // the controller's model masses/inertias off by +-fraction
   std::uint64_t model_error_seed = 1;
   // Per-joint torque limit (N m; the root's force in N): 0 = off (default).
+  // A joint's torque vector (and the root's moment and force, each) is held
+  // to this magnitude as a saturated actuator; the other joints' torques
+  // account for the motion that leaves (tracker.cpp, docs/reliability.md).
   double torque_limit = 0.0;
+  // Per-body overrides of torque_limit (body_count entries; empty = none; a
+  // negative entry means "use torque_limit", 0 = no limit on that body).
+  std::vector<double> torque_limit_per_body;
+  // Where the divergence guard's log lines go; empty: stderr ("pdtrack: ...").
+  std::function<void(const std::string& line)> log;
 };
 
 // What the game can read about the tracker's health (docs/reliability.md).
+// The guard (docs/reliability.md): every tick checks the desired sample, the
+// measured state and the computed torques for non-finite or absurd values
+// (tracker_guard_limits) before anything reaches Bullet, and recovers:
+//  - a bad target: the tick tracks the last valid desired pose, at rest;
+//  - a bad measured state or torque: the character is put back on the
+//    desired motion (its pose and velocity) and gets no torque this tick.
 struct TrackerStatus {
   long long ticks = 0;
   int divergence_events = 0;  // ticks where a non-finite or absurd value was caught
   std::string last_event;     // a log line describing the last one
+  long long last_event_tick = -1;      // status().ticks at the last event
+  int held_targets = 0;                // ticks that tracked the last valid target instead of a bad one
+  int resets = 0;                      // ticks that put the character back on the desired motion
+  long long torque_limited_ticks = 0;  // ticks where torque_limit scaled down some joint's torque
+};
+
+// What the guard calls absurd: values past these are no motion but a
+// diverging simulation or a corrupt asset (any component, SI units).
+struct TrackerGuardLimits {
+  static constexpr double position_m = 1e6;      // |root position| coordinates, measured or desired
+  static constexpr double velocity = 1e4;        // rad/s or m/s, generalised and world velocities
+  static constexpr double acceleration = 1e6;    // rad/s^2 or m/s^2, the desired (feed-forward) one
+  static constexpr double torque = 1e7;          // N m or N, the computed generalised forces
 };
 
 class Tracker {
@@ -61,7 +89,8 @@ class Tracker {
   void set_gains(const Gains& gains) { options_.gains = gains; }
   const TrackerOptions& options() const { return options_; }
 
-  // Puts the character on the desired configuration and velocity of `frame`.
+  // Puts the character on the desired configuration and velocity of `frame`
+  // (of the nearest valid frame when that one is not finite: the guard).
   void restart(int frame = 0);
   // The trajectory frame the simulated state is at now (the next tick tracks it).
   int frame() const { return frame_; }
@@ -83,7 +112,11 @@ class Tracker {
 
  private:
   void pre_tick(double step_s);
-  bool guard(const char* what, std::span<const double> values, double limit);
+  bool sample_ok(int frame) const;
+  int nearest_valid_frame(int frame) const;
+  void report(const std::string& what, const char* recovery);
+  void hold_target(int frame);
+  void limit_torques();
 
   btMultiBodyDynamicsWorld& world_;
   PreTickHub& hub_;
@@ -100,6 +133,14 @@ class Tracker {
   std::vector<CompensationTarget> compensation_;
   int frame_ = 0;
   TrackerStatus status_;
+  // The guard's hold target: the last valid desired pose, at rest.
+  int last_valid_frame_ = -1, held_frame_ = -1;
+  State held_state_;
+  std::vector<double> zero_acceleration_;
+  std::vector<BodyVelocity> zero_velocities_;
+  long long suppressed_log_lines_ = 0, last_logged_tick_ = -1000000;
+  struct TorqueLimitScratch;
+  std::unique_ptr<TorqueLimitScratch> limit_;
 };
 
 }  // namespace pdtrack

@@ -1,0 +1,563 @@
+// `pdtrack stress`: violent inputs and long runs (docs/reliability.md).
+//
+//   pdtrack stress CLIPS...            every clip at 2x speed, with a 500 N push
+//                                      on the thorax for 0.1 s mid-clip, with 1%
+//                                      of its frames replaced by garbage, and both
+//   pdtrack stress --soak 60 CLIP      one character looping CLIP for 60 minutes
+//                                      of simulated time: error and memory per minute
+//
+// Self-contained on purpose (only the library and CLI11): a tool for games'
+// QA as much as for the docs.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "pdtrack/tracker.hpp"
+#include "pdtrack/tracking_metrics.hpp"
+
+namespace pdtrack::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct Options {
+  std::vector<std::string> inputs;
+  std::string methods = "local,world,lincomp";
+  double speed = 2.0;
+  double push_n = 500.0, push_s = 0.1, push_at = 0.5;
+  std::string push_body = "thorax";
+  double garbage = 0.01;
+  unsigned seed = 1;
+  double max_seconds = 0.0;  // 0: whole clips
+  double recover_cm = 1.0, recover_deg = 1.0, recover_hold_s = 0.2;
+  double tail_s = 1.0;  // the clip's last frame held still this long after its end, for recoveries
+  double soak_minutes = 0.0;
+  std::string json_file, markdown_file;
+  int threads = 0;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<fs::path> expand(const std::vector<std::string>& inputs) {
+  std::vector<fs::path> files;
+  for (const auto& in : inputs) {
+    const fs::path p(in);
+    if (fs::is_directory(p)) {
+      std::vector<fs::path> found;
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.is_regular_file() && (e.path().extension() == ".bvh" || e.path().extension() == ".txt")) found.push_back(e.path());
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else {
+      files.push_back(p);
+    }
+  }
+  if (files.empty()) throw std::invalid_argument("stress: no clips given (files or folders of .bvh/.txt)");
+  return files;
+}
+
+// The clip at `speed` x: resampled at 100 / speed Hz, played at 100 Hz.
+RetargetedMotion load_fast(const fs::path& file, double speed, double max_seconds) {
+  MotionOptions o;
+  o.rate_hz = 100.0 / speed;
+  // As `pdtrack eval`: skip a BVH converter's T-pose and its ramp (0.1 s).
+  if (file.extension() == ".bvh") o.start_s = 0.1;
+  RetargetedMotion m = load_motion(file, o);
+  m.rate_hz = 100.0;
+  if (max_seconds > 0 && m.frames.size() > static_cast<size_t>(max_seconds * 100) + 1)
+    m.frames.resize(static_cast<size_t>(max_seconds * 100) + 1);
+  return m;
+}
+
+int body_index(const std::string& name) {
+  for (int b = 0; b < human_body_count; ++b)
+    if (human_body_name(b) == name) return b;
+  throw std::invalid_argument("stress: unknown body '" + name + "'");
+}
+
+// ---------------------------------------------------------------- garbage
+enum class Garbage { random_pose, nan, inf, huge, zero_rotation };
+constexpr const char* garbage_names[] = {"random pose", "NaN", "inf", "1e300", "zero quaternion"};
+
+struct GarbageFrame {
+  int frame;
+  Garbage kind;
+};
+
+// Replaces round(fraction * frames) distinct frames (seeded) with garbage.
+std::vector<GarbageFrame> add_garbage(RetargetedMotion& m, double fraction, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const int n = static_cast<int>(m.frames.size());
+  const int count = static_cast<int>(std::lround(fraction * n));
+  std::vector<int> all(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) all[static_cast<size_t>(k)] = k;
+  std::shuffle(all.begin(), all.end(), rng);
+  std::vector<GarbageFrame> out;
+  std::uniform_int_distribution<int> kind(0, 4), body(0, human_body_count - 1), comp(0, 3);
+  std::normal_distribution<double> gauss(0, 1);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int k = 0; k < count; ++k) {
+    const int f = all[static_cast<size_t>(k)];
+    State& s = m.frames[static_cast<size_t>(f)];
+    const auto g = static_cast<Garbage>(kind(rng));
+    const auto b = static_cast<size_t>(body(rng));
+    const int c = comp(rng);
+    switch (g) {
+      case Garbage::random_pose:
+        for (Quat& q : s.rotation) q = glm::normalize(Quat(gauss(rng), gauss(rng), gauss(rng), gauss(rng)));
+        s.root_position_world_m += Vec3(unit(rng), unit(rng), unit(rng));
+        break;
+      case Garbage::nan:
+        if (c == 3) s.root_position_world_m[body(rng) % 3] = std::numeric_limits<double>::quiet_NaN();
+        else s.rotation[b][c] = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case Garbage::inf: s.root_position_world_m[c % 3] = -std::numeric_limits<double>::infinity(); break;
+      case Garbage::huge:
+        if (c < 2) s.root_position_world_m[c] = 1e300;
+        else s.rotation[b] = Quat(1e300, -1e300, 1e300, 0);
+        break;
+      case Garbage::zero_rotation: s.rotation[b] = Quat(0, 0, 0, 0); break;
+    }
+    out.push_back({f, g});
+  }
+  std::sort(out.begin(), out.end(), [](const GarbageFrame& a, const GarbageFrame& b) { return a.frame < b.frame; });
+  return out;
+}
+
+// ---------------------------------------------------------------- one simulation
+struct Disturbance {
+  bool push = false;
+  bool garbage = false;
+  const char* name() const { return push && garbage ? "push + garbage" : push ? "push" : garbage ? "garbage" : "none"; }
+};
+
+struct Trace {
+  int ticks = 0;
+  std::vector<BodyPose> actual;  // ticks x bodies
+  std::vector<double> max_angular_deg, max_linear_cm;  // per tick, vs the clean desired motion
+  long long nonfinite = 0;  // values read back from Bullet (state, poses) or torques that were not finite
+  TrackerStatus status;
+  std::vector<GarbageFrame> garbage;
+  int push_from = -1, push_to = -1;  // ticks
+};
+
+bool finite(double v) { return std::isfinite(v); }
+
+// `clean` is the clip followed by its last frame held still (tail_s); the
+// push and the garbage go into its first `clip_frames` frames.
+Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod method, Disturbance d, const Options& o,
+               std::uint64_t clip_seed, const std::vector<BodyPose>* clean_desired) {
+  RetargetedMotion motion = clean;
+  Trace t;
+  if (d.garbage) {
+    motion.frames.resize(static_cast<size_t>(clip_frames));
+    t.garbage = add_garbage(motion, o.garbage, clip_seed);
+    motion.frames.insert(motion.frames.end(), clean.frames.begin() + clip_frames, clean.frames.end());
+  }
+  PhysicsWorld world;
+  TrackerOptions options;
+  options.error.method = method;
+  options.log = [](const std::string&) {};  // counted in the status
+  Tracker tracker(world, motion, options);
+  const int bodies = tracker.simulated_model().body_count();
+  t.ticks = tracker.trajectory().frame_count() - 1;
+  const int push_body = body_index(o.push_body);
+  if (d.push) {
+    t.push_from = static_cast<int>(std::lround(o.push_at * (clip_frames - 1)));
+    t.push_to = t.push_from + static_cast<int>(std::lround(o.push_s * 100.0));
+  }
+  // The push: registered after the tracker, so that it is added after the
+  // tracker's begin_tick() and acts in that step.
+  int tick = 0;
+  std::vector<BodyPose> poses(static_cast<size_t>(bodies));
+  const int handle = world.pre_tick().add([&](double) {
+    if (tick >= t.push_from && tick < t.push_to) {
+      tracker.read_poses(poses);
+      tracker.character().add_external_force(push_body, Vec3(o.push_n, 0, 0),
+                                             poses[static_cast<size_t>(push_body)].origin_world_m);
+    }
+  });
+  t.actual.resize(static_cast<size_t>(t.ticks * bodies));
+  t.max_angular_deg.resize(static_cast<size_t>(t.ticks));
+  t.max_linear_cm.resize(static_cast<size_t>(t.ticks));
+  std::vector<double> ang(static_cast<size_t>(bodies)), lin(ang.size());
+  State s;
+  for (tick = 0; tick < t.ticks; ++tick) {
+    world.step();
+    tracker.character().read_state(s);
+    for (double v : s.velocity) t.nonfinite += !finite(v);
+    for (const Quat& q : s.rotation) t.nonfinite += !finite(q.w + q.x + q.y + q.z);
+    t.nonfinite += !finite(s.root_position_world_m.x + s.root_position_world_m.y + s.root_position_world_m.z);
+    for (double v : tracker.last_torques()) t.nonfinite += !finite(v);
+    const std::span<BodyPose> actual(t.actual.data() + static_cast<size_t>(tick * bodies), static_cast<size_t>(bodies));
+    tracker.read_poses(actual);
+    const std::span<const BodyPose> desired =
+        clean_desired ? std::span<const BodyPose>(clean_desired->data() + static_cast<size_t>(tick * bodies),
+                                                  static_cast<size_t>(bodies))
+                      : tracker.trajectory().sample(tracker.frame()).poses;
+    body_errors(desired, actual, ang, lin);
+    t.max_angular_deg[static_cast<size_t>(tick)] = *std::max_element(ang.begin(), ang.end());
+    t.max_linear_cm[static_cast<size_t>(tick)] = *std::max_element(lin.begin(), lin.end());
+  }
+  world.pre_tick().remove(handle);
+  t.status = tracker.status();
+  return t;
+}
+
+// The clean desired poses per tick (what a disturbed run is measured against).
+std::vector<BodyPose> desired_poses(const RetargetedMotion& clean) {
+  PhysicsWorld world;
+  TrackerOptions options;
+  Tracker tracker(world, clean, options);
+  const auto bodies = static_cast<size_t>(tracker.simulated_model().body_count());
+  const int ticks = tracker.trajectory().frame_count() - 1;
+  std::vector<BodyPose> out(static_cast<size_t>(ticks) * bodies);
+  for (int k = 0; k < ticks; ++k) {
+    const auto p = tracker.trajectory().sample(k + 1).poses;
+    std::copy(p.begin(), p.end(), out.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(k) * bodies));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- recovery
+struct Interval {
+  int from, to;  // ticks [from, to)
+};
+
+// The disturbed intervals of a run: the push, and each garbage frame with the
+// samples its differences reach (frames n-2..n: ticks n-3..n; merged).
+std::vector<Interval> intervals(const Trace& t) {
+  std::vector<Interval> v;
+  if (t.push_from >= 0) v.push_back({t.push_from, t.push_to});
+  for (const auto& g : t.garbage) v.push_back({std::max(0, g.frame - 3), g.frame + 1});
+  std::sort(v.begin(), v.end(), [](const Interval& a, const Interval& b) { return a.from < b.from; });
+  std::vector<Interval> merged;
+  for (const auto& i : v) {
+    if (!merged.empty() && i.from <= merged.back().to) merged.back().to = std::max(merged.back().to, i.to);
+    else merged.push_back(i);
+  }
+  return merged;
+}
+
+struct Recovery {
+  double max_angular_deg = 0, max_linear_cm = 0;  // over the disturbed intervals and their recoveries
+  double worst_recovery_s = 0;                    // the longest time to recover
+  int recovered = 0, cut_short = 0, not_recovered = 0;  // intervals
+};
+
+// Recovered: every body within recover_cm and recover_deg of the undisturbed
+// run, and staying so for recover_hold_s. An interval whose recovery meets the
+// next disturbance first is "cut short"; one that does not recover by the end
+// of the run (tail_s past the clip's end) did "not recover".
+Recovery recovery(const Trace& base, const Trace& t, const Options& o, int bodies) {
+  Recovery r;
+  const auto iv = intervals(t);
+  const int hold = static_cast<int>(std::lround(o.recover_hold_s * 100));
+  auto close = [&](int k) {
+    for (int i = 0; i < bodies; ++i) {
+      const auto u = static_cast<size_t>(k * bodies + i);
+      const double cm = 100.0 * glm::length(t.actual[u].origin_world_m - base.actual[u].origin_world_m);
+      const double deg = angle_between_rad(t.actual[u].world_from_body, base.actual[u].world_from_body) * 180.0 / 3.14159265358979323846;
+      if (!(cm <= o.recover_cm && deg <= o.recover_deg)) return false;
+    }
+    return true;
+  };
+  for (size_t j = 0; j < iv.size(); ++j) {
+    const int end = j + 1 < iv.size() ? iv[j + 1].from : t.ticks;
+    int k = iv[j].from, calm = 0, back = -1;
+    for (; k < end; ++k) {
+      r.max_angular_deg = std::max(r.max_angular_deg, t.max_angular_deg[static_cast<size_t>(k)]);
+      r.max_linear_cm = std::max(r.max_linear_cm, t.max_linear_cm[static_cast<size_t>(k)]);
+      if (k < iv[j].to) continue;
+      if (close(k)) {
+        if (calm++ == 0) back = k;
+        if (calm >= hold) break;
+      } else {
+        calm = 0;
+      }
+    }
+    if (calm >= hold || (back >= 0 && k >= end && calm > 0 && end == t.ticks)) {
+      ++r.recovered;
+      r.worst_recovery_s = std::max(r.worst_recovery_s, (back - iv[j].to + 1) / 100.0);
+    } else if (j + 1 < iv.size()) {
+      ++r.cut_short;
+    } else {
+      ++r.not_recovered;
+    }
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------- the violent-input run
+struct Row {
+  std::string clip;
+  ErrorMethod method;
+  Disturbance disturbance;
+  int ticks;
+  double base_max_angular_deg, base_max_linear_cm;
+  Recovery rec;
+  long long nonfinite;
+  TrackerStatus status;
+  std::vector<int> garbage_counts;
+};
+
+nlohmann::json to_json(const Row& r) {
+  nlohmann::json j = {{"clip", r.clip},
+                      {"method", std::string(to_string(r.method))},
+                      {"disturbance", r.disturbance.name()},
+                      {"ticks", r.ticks},
+                      {"baseline_max_angular_deg", r.base_max_angular_deg},
+                      {"baseline_max_linear_cm", r.base_max_linear_cm},
+                      {"max_angular_deg", r.rec.max_angular_deg},
+                      {"max_linear_cm", r.rec.max_linear_cm},
+                      {"worst_recovery_s", r.rec.worst_recovery_s},
+                      {"intervals_recovered", r.rec.recovered},
+                      {"intervals_cut_short", r.rec.cut_short},
+                      {"intervals_not_recovered", r.rec.not_recovered},
+                      {"nonfinite_values", r.nonfinite},
+                      {"divergence_events", r.status.divergence_events},
+                      {"held_targets", r.status.held_targets},
+                      {"resets", r.status.resets}};
+  if (r.disturbance.garbage) {
+    nlohmann::json g;
+    for (int k = 0; k < 5; ++k) g[garbage_names[k]] = r.garbage_counts[static_cast<size_t>(k)];
+    j["garbage_frames"] = g;
+  }
+  return j;
+}
+
+std::string markdown(const std::vector<Row>& rows, const Options& o) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "Speed %gx; push %g N on the %s for %g s at %g of the clip; garbage %g%% of frames (seed %u); recovered = every "
+                "body within %g cm and %g deg of the undisturbed run for %g s (each clip is followed by its last frame "
+                "held still for %g s). Errors: the largest over the bodies, against the clean clip.\n\n",
+                o.speed, o.push_n, o.push_body.c_str(), o.push_s, o.push_at, 100 * o.garbage, o.seed, o.recover_cm,
+                o.recover_deg, o.recover_hold_s, o.tail_s);
+  out += line;
+  out += "| clip | method | disturbance | undisturbed max error (deg / cm) | max error during (deg / cm) | time to recover (s) | "
+         "recovered / cut short / not | guard: held / reset | non-finite values |\n";
+  out += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    char recover[32] = "-";
+    if (r.rec.recovered > 0) std::snprintf(recover, sizeof recover, "%.2f", r.rec.worst_recovery_s);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %.1f / %.1f | %.1f / %.1f | %s | %d / %d / %d | %d / %d | %lld |\n",
+                  r.clip.c_str(), std::string(to_string(r.method)).c_str(), r.disturbance.name(), r.base_max_angular_deg,
+                  r.base_max_linear_cm, r.rec.max_angular_deg, r.rec.max_linear_cm, recover, r.rec.recovered,
+                  r.rec.cut_short, r.rec.not_recovered, r.status.held_targets, r.status.resets, r.nonfinite);
+    out += line;
+  }
+  return out;
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot write");
+  f << text;
+}
+
+int run_violent(const Options& o) {
+  std::vector<ErrorMethod> methods;
+  for (const auto& m : split(o.methods)) methods.push_back(parse_error_method(m));
+  const auto files = expand(o.inputs);
+  std::vector<RetargetedMotion> clips;
+  for (const auto& f : files) clips.push_back(load_fast(f, o.speed, o.max_seconds));
+  struct Job {
+    size_t clip;
+    ErrorMethod method;
+  };
+  std::vector<Job> jobs;
+  for (size_t c = 0; c < clips.size(); ++c)
+    for (ErrorMethod m : methods) jobs.push_back({c, m});
+  std::vector<std::vector<Row>> results(jobs.size());
+  std::atomic<size_t> next{0};
+  std::atomic<long long> ticks{0};
+  auto worker = [&] {
+    for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
+      RetargetedMotion clip = clips[jobs[j].clip];
+      const int clip_frames = static_cast<int>(clip.frames.size());
+      const State last = clip.frames.back();
+      clip.frames.insert(clip.frames.end(), static_cast<size_t>(std::lround(o.tail_s * 100)), last);
+      const std::uint64_t clip_seed = o.seed * 1000003ull + jobs[j].clip;
+      const std::vector<BodyPose> clean = desired_poses(clip);
+      const Trace base = simulate(clip, clip_frames, jobs[j].method, {}, o, clip_seed, &clean);
+      ticks += base.ticks;
+      const int bodies = human_body_count;
+      const double base_ang = *std::max_element(base.max_angular_deg.begin(), base.max_angular_deg.end());
+      const double base_lin = *std::max_element(base.max_linear_cm.begin(), base.max_linear_cm.end());
+      for (Disturbance d : {Disturbance{true, false}, Disturbance{false, true}, Disturbance{true, true}}) {
+        const Trace t = simulate(clip, clip_frames, jobs[j].method, d, o, clip_seed, &clean);
+        ticks += t.ticks;
+        Row r{files[jobs[j].clip].filename().string(), jobs[j].method, d, t.ticks, base_ang, base_lin,
+              recovery(base, t, o, bodies), t.nonfinite + base.nonfinite, t.status, std::vector<int>(5, 0)};
+        for (const auto& g : t.garbage) ++r.garbage_counts[static_cast<size_t>(g.kind)];
+        results[j].push_back(r);
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                          static_cast<int>(jobs.size())));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int k = 1; k < n; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<Row> rows;
+  for (const auto& r : results) rows.insert(rows.end(), r.begin(), r.end());
+  long long nonfinite = 0;
+  int push_failed = 0;
+  nlohmann::json j;
+  j["speed"] = o.speed;
+  j["push"] = {{"newtons", o.push_n}, {"seconds", o.push_s}, {"body", o.push_body}, {"at_fraction", o.push_at}};
+  j["garbage_fraction"] = o.garbage;
+  j["seed"] = o.seed;
+  j["recovery"] = {{"cm", o.recover_cm}, {"deg", o.recover_deg}, {"hold_s", o.recover_hold_s}};
+  j["rows"] = nlohmann::json::array();
+  for (const Row& r : rows) {
+    nonfinite += r.nonfinite;
+    if (r.disturbance.push && !r.disturbance.garbage) push_failed += r.rec.not_recovered;
+    j["rows"].push_back(to_json(r));
+  }
+  j["simulated_ticks"] = ticks.load();
+  j["timing"] = {{"wall_s", wall}, {"threads", n}};
+  const std::string md = markdown(rows, o);
+  if (!o.json_file.empty()) write_file(o.json_file, j.dump(1) + "\n");
+  if (!o.markdown_file.empty()) write_file(o.markdown_file, md);
+  std::fputs(md.c_str(), stdout);
+  std::printf("\n%zu clips x %zu methods x 3 disturbances, %lld ticks in %.1f s on %d threads; non-finite values: %lld; "
+              "pushes not recovered: %d\n",
+              clips.size(), methods.size(), ticks.load(), wall, n, nonfinite, push_failed);
+  return nonfinite == 0 && push_failed == 0 ? 0 : 1;
+}
+
+// ---------------------------------------------------------------- the soak
+long rss_kb() {
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+int run_soak(const Options& o) {
+  const auto files = expand(o.inputs);
+  if (files.size() != 1) throw std::invalid_argument("stress --soak: give exactly one clip");
+  const std::vector<ErrorMethod> methods = [&] {
+    std::vector<ErrorMethod> v;
+    for (const auto& m : split(o.methods)) v.push_back(parse_error_method(m));
+    return v;
+  }();
+  if (methods.size() != 1) throw std::invalid_argument("stress --soak: give exactly one method (--methods)");
+  const RetargetedMotion motion = load_fast(files[0], 1.0, 0.0);
+  PhysicsWorld world;
+  TrackerOptions options;
+  options.error.method = methods[0];
+  options.loop = true;
+  Tracker tracker(world, motion, options);
+  const Model& model = tracker.simulated_model();
+  const auto bodies = static_cast<size_t>(model.body_count());
+  std::vector<BodyPose> actual(bodies);
+  std::vector<double> ang(bodies), lin(bodies);
+  const long long per_minute = 6000;
+  const auto minutes = static_cast<long long>(std::lround(o.soak_minutes));
+  nlohmann::json j;
+  j["clip"] = files[0].filename().string();
+  j["method"] = std::string(to_string(methods[0]));
+  j["clip_frames"] = tracker.trajectory().frame_count();
+  j["minutes"] = nlohmann::json::array();
+  std::printf("Soak: %s, %s, looping (%d frames, %.2f s a loop), %lld minutes of simulated time\n\n",
+              files[0].filename().string().c_str(), std::string(to_string(methods[0])).c_str(),
+              tracker.trajectory().frame_count(), tracker.trajectory().duration_s(), minutes);
+  std::printf("| minute | mean angular (deg) | max angular (deg) | mean linear (cm) | max linear (cm) | guard events | RSS (kB) | steps/s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  const long rss0 = rss_kb();
+  long long nonfinite = 0;
+  State s;
+  const auto t_start = std::chrono::steady_clock::now();
+  for (long long m = 0; m < minutes; ++m) {
+    TrackingStats stats;
+    const int events0 = tracker.status().divergence_events;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long long k = 0; k < per_minute; ++k) {
+      world.step();
+      tracker.read_poses(actual);
+      body_errors(tracker.trajectory().sample(tracker.frame()).poses, actual, ang, lin);
+      accumulate(model, ang, lin, stats);
+      for (double v : tracker.last_torques()) nonfinite += !std::isfinite(v);
+    }
+    tracker.character().read_state(s);
+    for (double v : s.velocity) nonfinite += !std::isfinite(v);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const long rss = rss_kb();
+    const int events = tracker.status().divergence_events - events0;
+    std::printf("| %lld | %.4f | %.3f | %.4f | %.3f | %d | %ld | %.0f |\n", m + 1, stats.all.mean_angular_deg(),
+                stats.all.max_angular_deg, stats.all.mean_linear_cm(), stats.all.max_linear_cm, events, rss,
+                per_minute / dt);
+    std::fflush(stdout);
+    j["minutes"].push_back({{"minute", m + 1},
+                            {"mean_angular_deg", stats.all.mean_angular_deg()},
+                            {"max_angular_deg", stats.all.max_angular_deg},
+                            {"mean_linear_cm", stats.all.mean_linear_cm()},
+                            {"max_linear_cm", stats.all.max_linear_cm},
+                            {"leaf_mean_angular_deg", stats.leaf.mean_angular_deg()},
+                            {"divergence_events", events},
+                            {"rss_kb", rss},
+                            {"steps_per_s", per_minute / dt}});
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  j["rss_kb_start"] = rss0;
+  j["nonfinite_values"] = nonfinite;
+  j["timing"] = {{"wall_s", wall}};
+  std::printf("\n%lld simulated minutes in %.1f s; RSS %ld kB before the first tick; non-finite values: %lld\n", minutes, wall,
+              rss0, nonfinite);
+  if (!o.json_file.empty()) write_file(o.json_file, j.dump(1) + "\n");
+  return nonfinite == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Action add_stress_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("stress", "Violent inputs (2x speed, a push, garbage frames) and soak runs (docs/reliability.md)");
+  sub->add_option("clips", o->inputs, "Motion files or folders (.bvh, .txt)")->required();
+  sub->add_option("--methods", o->methods, "Error methods, comma-separated (local, world, lincomp)");
+  sub->add_option("--speed", o->speed, "Playback speed")->check(CLI::Range(0.1, 10.0));
+  sub->add_option("--push-newtons", o->push_n, "Push force (N, world +X)");
+  sub->add_option("--push-seconds", o->push_s, "Push duration (s)")->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--push-at", o->push_at, "When the push starts, as a fraction of the clip")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--push-body", o->push_body, "The body pushed (e.g. thorax)");
+  sub->add_option("--garbage", o->garbage, "Fraction of frames replaced by garbage")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--seed", o->seed, "Seed for the garbage frames");
+  sub->add_option("--max-seconds", o->max_seconds, "Only the first seconds of each (sped-up) clip; 0: all");
+  sub->add_option("--recover-cm", o->recover_cm, "Recovered: every body within this many cm of the undisturbed run");
+  sub->add_option("--recover-deg", o->recover_deg, "... and this many degrees");
+  sub->add_option("--recover-hold", o->recover_hold_s, "... for this long (s)");
+  sub->add_option("--tail", o->tail_s, "Seconds of the clip's last frame, held still, after each clip")->check(CLI::Range(0.0, 60.0));
+  sub->add_option("--soak", o->soak_minutes, "Soak: loop the one clip for this many simulated minutes");
+  sub->add_option("--json", o->json_file, "Write the results as JSON");
+  sub->add_option("--markdown", o->markdown_file, "Write the table as Markdown");
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  return [o] { return o->soak_minutes > 0 ? run_soak(*o) : run_violent(*o); };
+}
+
+}  // namespace pdtrack::cli
