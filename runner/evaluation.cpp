@@ -83,7 +83,7 @@ std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationC
   std::vector<Aggregate> out;
   for (double scale : c.scales)
     for (ErrorMethod m : c.methods) {
-      Aggregate a{m, scale, {}, 0};
+      Aggregate a{m, scale, {}, 0, {}, {}};
       for (const Run& r : runs)  // runs are in clip order within (scale, method)
         if (r.method == m && r.scale == scale) {
           // Strictly greater: the first clip holding the maximum names it.
