@@ -9,7 +9,9 @@ target_include_directories(pdtrack PUBLIC
 target_compile_features(pdtrack PUBLIC cxx_std_20)
 target_compile_options(pdtrack PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pdtrack PUBLIC PkgConfig::BULLET glm::glm PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(pdtrack PRIVATE PDTRACK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+include(GNUInstallDirs)
+target_compile_definitions(pdtrack PRIVATE PDTRACK_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  PDTRACK_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pdtrack")
 set_target_properties(pdtrack PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME pdtrack)
 
 include(GNUInstallDirs)

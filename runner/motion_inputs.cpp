@@ -46,18 +46,13 @@ TimePoint parse_time_point(const std::string& text) {
   return t;
 }
 
-fs::path default_motion_file() {
-  // The source tree's data/ (a build), else the install tree's share/pdtrack.
-  for (const fs::path dir : {fs::path(PDTRACK_SOURCE_DATA_DIR), fs::path(PDTRACK_INSTALL_DATA_DIR)}) {
-    const fs::path f = dir / "motions" / "default_punch_kick.json";
-    if (fs::exists(f)) return f;
-  }
-  throw std::runtime_error("the default motion data/motions/default_punch_kick.json was not found");
-}
-
 std::vector<fs::path> expand_inputs(const std::vector<std::string>& args) {
   std::vector<fs::path> files;
-  if (args.empty()) return {default_motion_file()};
+  if (args.empty()) {
+    const fs::path f = default_motion_file();
+    if (!fs::exists(f)) throw std::runtime_error(f.string() + ": the default motion is missing (set PDTRACK_DATA_DIR)");
+    return {f};
+  }
   for (const std::string& a : args) {
     const fs::path p(a);
     if (fs::is_directory(p)) {

@@ -35,7 +35,6 @@ struct InputOptions {
 // name, so results do not depend on the file system's order); no argument:
 // the project's default motion.
 std::vector<std::filesystem::path> expand_inputs(const std::vector<std::string>& args);
-std::filesystem::path default_motion_file();
 
 // Loads every clip; throws on the first malformed file (naming it) so that a
 // partial set is never evaluated.

@@ -92,7 +92,12 @@ std::vector<double> window(std::string_view source, const std::vector<double>& t
   if (!(t1 - t0 >= 2.0 / o.rate_hz - 1e-9))
     fail(source, "the trim window [" + std::to_string(o.start_s) + ", " + std::to_string(o.end_s) + "] s leaves fewer than 3 frames of the clip's [" +
                      std::to_string(times.front()) + ", " + std::to_string(times.back()) + "] s");
-  if ((t1 - t0) * o.rate_hz > 1e8) fail(source, "the clip would give more than 1e8 frames at " + std::to_string(o.rate_hz) + " Hz");
+  // An hour at 100 Hz (~0.4 GB of frames). Frame times of up to 10 s let a
+  // 175 kB file ask for 7000 s, 1.2 GB and 44 s of work (docs/reliability.md).
+  constexpr double max_frames = 360000;
+  if ((t1 - t0) * o.rate_hz > max_frames)
+    fail(source, "the clip lasts " + std::to_string(t1 - t0) + " s: more than the 360000 frames (an hour at 100 Hz) this importer makes, at " +
+                     std::to_string(o.rate_hz) + " Hz");
   return resample_times(t0, t1, o.rate_hz);
 }
 
@@ -231,9 +236,14 @@ RetargetedMotion load_motion(const std::filesystem::path& file, const MotionOpti
 }
 
 std::filesystem::path default_motion_file() {
+  // $PDTRACK_DATA_DIR, else the source tree this library was built from,
+  // else the install tree it was installed to.
+  const std::filesystem::path name = std::filesystem::path("motions") / "default_punch_kick.json";
   const char* env = std::getenv("PDTRACK_DATA_DIR");
-  const std::filesystem::path dir = env && *env ? std::filesystem::path(env) : std::filesystem::path(PDTRACK_DATA_DIR);
-  return dir / "motions" / "default_punch_kick.json";
+  if (env && *env) return std::filesystem::path(env) / name;
+  const std::filesystem::path source = std::filesystem::path(PDTRACK_DATA_DIR) / name;
+  if (std::filesystem::exists(source)) return source;
+  return std::filesystem::path(PDTRACK_INSTALL_DATA_DIR) / name;
 }
 
 Model motion_model(const RetargetedMotion& m, double scale) { return build_human_model(m.subject, m.skeleton, scale); }

@@ -36,8 +36,9 @@ struct TrajectorySample {
 class Trajectory {
  public:
   // `configurations`: one State per frame at `rate_hz` (velocities ignored),
-  // for `model`. At least 3 frames. The differences at the ends use the
-  // nearest frames available (the last samples repeat the last difference).
+  // for `model`. At least 3 frames. At the ends, where a difference needs a
+  // frame that does not exist, velocities repeat the nearest difference and
+  // accelerations are zero.
   Trajectory(const Model& model, std::vector<State> configurations, double rate_hz,
              Differences differences = Differences::paper);
 
