@@ -20,7 +20,7 @@ Subject parse_subject(std::string_view text, std::string_view source) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
     fail(source, std::string("invalid JSON (") + e.what() + ")");
   }
   if (!j.is_object()) fail(source, "expected a JSON object with fields name, mass_kg, inputs_cm");
