@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <malloc.h>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -459,6 +460,12 @@ long rss_kb() {
   return -1;
 }
 
+// Bytes the heap has handed out now (glibc), a finer measure than RSS.
+long long heap_in_use_bytes() {
+  const struct mallinfo2 mi = mallinfo2();
+  return static_cast<long long>(mi.uordblks + mi.hblkhd);
+}
+
 int run_soak(const Options& o) {
   const auto files = expand(o.inputs);
   if (files.size() != 1) throw std::invalid_argument("stress --soak: give exactly one clip");
@@ -480,56 +487,76 @@ int run_soak(const Options& o) {
   std::vector<double> ang(bodies), lin(bodies);
   const long long per_minute = 6000;
   const auto minutes = static_cast<long long>(std::lround(o.soak_minutes));
-  nlohmann::json j;
-  j["clip"] = files[0].filename().string();
-  j["method"] = std::string(to_string(methods[0]));
-  j["clip_frames"] = tracker.trajectory().frame_count();
-  j["minutes"] = nlohmann::json::array();
-  std::printf("Soak: %s, %s, looping (%d frames, %.2f s a loop), %lld minutes of simulated time\n\n",
-              files[0].filename().string().c_str(), std::string(to_string(methods[0])).c_str(),
-              tracker.trajectory().frame_count(), tracker.trajectory().duration_s(), minutes);
-  std::printf("| minute | mean angular (deg) | max angular (deg) | mean linear (cm) | max linear (cm) | guard events | RSS (kB) | steps/s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  // Everything the loop keeps is allocated before it, so that what the
+  // memory columns show is the tracker's (and Bullet's) own.
+  struct Minute {
+    TrackingStats stats;
+    int events = 0;
+    long rss_kb = 0;
+    long long heap_bytes = 0;
+    double steps_per_s = 0;
+  };
+  std::vector<Minute> rows(static_cast<size_t>(minutes));
+  const std::string clip_name = files[0].filename().string();
+  const std::string method_name(to_string(methods[0]));
+  std::printf("Soak: %s, %s, looping (%d frames, %.2f s a loop), %lld minutes of simulated time\n\n", clip_name.c_str(),
+              method_name.c_str(), tracker.trajectory().frame_count(), tracker.trajectory().duration_s(), minutes);
+  std::printf("| minute | mean angular (deg) | max angular (deg) | mean linear (cm) | max linear (cm) | guard events | RSS (kB) | heap in use (B) | steps/s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
   const long rss0 = rss_kb();
+  const long long heap0 = heap_in_use_bytes();
   long long nonfinite = 0;
   State s;
   const auto t_start = std::chrono::steady_clock::now();
   for (long long m = 0; m < minutes; ++m) {
-    TrackingStats stats;
+    Minute& row = rows[static_cast<size_t>(m)];
     const int events0 = tracker.status().divergence_events;
     const auto t0 = std::chrono::steady_clock::now();
     for (long long k = 0; k < per_minute; ++k) {
       world.step();
       tracker.read_poses(actual);
       body_errors(tracker.trajectory().sample(tracker.frame()).poses, actual, ang, lin);
-      accumulate(model, ang, lin, stats);
+      accumulate(model, ang, lin, row.stats);
       for (double v : tracker.last_torques()) nonfinite += !std::isfinite(v);
     }
     tracker.character().read_state(s);
     for (double v : s.velocity) nonfinite += !std::isfinite(v);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const long rss = rss_kb();
-    const int events = tracker.status().divergence_events - events0;
-    std::printf("| %lld | %.4f | %.3f | %.4f | %.3f | %d | %ld | %.0f |\n", m + 1, stats.all.mean_angular_deg(),
-                stats.all.max_angular_deg, stats.all.mean_linear_cm(), stats.all.max_linear_cm, events, rss,
-                per_minute / dt);
+    row.steps_per_s = per_minute / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    row.rss_kb = rss_kb();
+    row.heap_bytes = heap_in_use_bytes();
+    row.events = tracker.status().divergence_events - events0;
+    std::printf("| %lld | %.4f | %.3f | %.4f | %.3f | %d | %ld | %lld | %.0f |\n", m + 1, row.stats.all.mean_angular_deg(),
+                row.stats.all.max_angular_deg, row.stats.all.mean_linear_cm(), row.stats.all.max_linear_cm, row.events,
+                row.rss_kb, row.heap_bytes, row.steps_per_s);
     std::fflush(stdout);
-    j["minutes"].push_back({{"minute", m + 1},
-                            {"mean_angular_deg", stats.all.mean_angular_deg()},
-                            {"max_angular_deg", stats.all.max_angular_deg},
-                            {"mean_linear_cm", stats.all.mean_linear_cm()},
-                            {"max_linear_cm", stats.all.max_linear_cm},
-                            {"leaf_mean_angular_deg", stats.leaf.mean_angular_deg()},
-                            {"divergence_events", events},
-                            {"rss_kb", rss},
-                            {"steps_per_s", per_minute / dt}});
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  nlohmann::json j;
+  j["clip"] = clip_name;
+  j["method"] = method_name;
+  j["clip_frames"] = tracker.trajectory().frame_count();
+  j["minutes"] = nlohmann::json::array();
+  for (size_t m = 0; m < rows.size(); ++m) {
+    const Minute& r = rows[m];
+    j["minutes"].push_back({{"minute", m + 1},
+                            {"mean_angular_deg", r.stats.all.mean_angular_deg()},
+                            {"max_angular_deg", r.stats.all.max_angular_deg},
+                            {"mean_linear_cm", r.stats.all.mean_linear_cm()},
+                            {"max_linear_cm", r.stats.all.max_linear_cm},
+                            {"leaf_mean_angular_deg", r.stats.leaf.mean_angular_deg()},
+                            {"divergence_events", r.events},
+                            {"rss_kb", r.rss_kb},
+                            {"heap_in_use_bytes", r.heap_bytes},
+                            {"steps_per_s", r.steps_per_s}});
+  }
   j["rss_kb_start"] = rss0;
+  j["heap_in_use_bytes_start"] = heap0;
   j["nonfinite_values"] = nonfinite;
+  j["divergence_events"] = tracker.status().divergence_events;
   j["timing"] = {{"wall_s", wall}};
-  std::printf("\n%lld simulated minutes in %.1f s; RSS %ld kB before the first tick; non-finite values: %lld\n", minutes, wall,
-              rss0, nonfinite);
+  std::printf("\n%lld simulated minutes in %.1f s; before the first tick: RSS %ld kB, heap %lld B; non-finite values: %lld\n",
+              minutes, wall, rss0, heap0, nonfinite);
   if (!o.json_file.empty()) write_file(o.json_file, j.dump(1) + "\n");
   return nonfinite == 0 ? 0 : 1;
 }
