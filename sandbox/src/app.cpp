@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <GLFW/glfw3.h>
+
 #include "clip_loader.hpp"
 #include "picking.hpp"
 
@@ -39,6 +41,7 @@ App::App(const Options& options)
       input_(*this, camera_, window_) {
   window_.set_sink(&input_);
   script_ = parse_key_script(options_.keys);
+  clicks_ = parse_click_script(options_.clicks);
   view_.panel = !options_.hide_panel;
   view_.targets = options_.show_targets;
   if (options_.motions.empty()) {
@@ -133,18 +136,26 @@ void App::click(double x, double y) {
   window_.window_size(w, h);
   if (w <= 0 || h <= 0) return;
   const Ray ray = camera_.ray_through(x, y, w, h);
-  const auto hit = pick_body(ray, sim_->tracker().simulated_model(), simulated_meshes_, simulated_poses_);
-  if (!hit) return;
+  const pdtrack::Model& model = sim_->tracker().simulated_model();
+  const auto hit = pick_body(ray, model, simulated_meshes_, simulated_poses_);
+  if (!hit) {
+    std::printf("frame %lld push missed at %.0f %.0f\n", frame_, x, y);
+    return;
+  }
   sim_->push(hit->body, hit->point_world_m, ray.direction_world, view_.push_impulse_ns);
   pushed_body_ = hit->body;
+  std::printf("frame %lld push body %s impulse_ns %.1f over %d ticks\n", frame_, model.body(hit->body).name.c_str(),
+              double(view_.push_impulse_ns), sim_->push_ticks);
+  std::fflush(stdout);
 }
 
 void App::print_status(const std::string& event) const {
   // One machine-readable line per scripted event; the tests read it. The
   // method is the one the panel shows (reported_method).
-  std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld\n", frame_,
-              event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
-              sim_->settings().beta, sim_->settings().kp, view_.paused ? 1 : 0, sim_->ticks());
+  std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld linear_cm %.3f\n",
+              frame_, event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
+              sim_->settings().beta, sim_->settings().kp, view_.paused ? 1 : 0, sim_->ticks(),
+              sim_->errors().latest(ErrorMonitor::linear_all));
   std::fflush(stdout);
 }
 
@@ -179,7 +190,7 @@ void App::render_frame(double elapsed_s) {
     // The camera follows the desired pelvis on the ground plane, eased so
     // that the clip's root motion does not shake the view.
     const glm::dvec3 pelvis = desired_poses_[pdtrack::pelvis].origin_world_m;
-    const glm::dvec3 goal(pelvis.x, pelvis.y, 0.95);
+    const glm::dvec3 goal(pelvis.x, pelvis.y, 0.85);
     const glm::dvec3 eased = goal + (camera_.follow_point_world_m() - goal) * std::exp(-3.0 * elapsed_s);
     camera_.set_follow_point(camera_snapped_ ? eased : goal);
     camera_snapped_ = true;
@@ -204,21 +215,32 @@ void App::render_frame(double elapsed_s) {
   if (exr_pending_) save_exr();
 }
 
+void App::deliver_scripted_events() {
+  // Through the same handlers as real events (after the UI's filter).
+  while (next_scripted_ < script_.size() && script_[next_scripted_].frame <= frame_) {
+    input_.on_key(script_[next_scripted_].glfw_key, 0);
+    print_status(script_[next_scripted_].name);
+    ++next_scripted_;
+  }
+  while (next_click_ < clicks_.size() && clicks_[next_click_].frame <= frame_) {
+    const ScriptedClick& c = clicks_[next_click_++];
+    input_.on_mouse_button(GLFW_MOUSE_BUTTON_LEFT, true, c.x_px, c.y_px);
+    input_.on_mouse_button(GLFW_MOUSE_BUTTON_LEFT, false, c.x_px, c.y_px);
+  }
+}
+
 int App::run() {
   using clock = std::chrono::steady_clock;
   const bool bounded = options_.frames > 0;
   // A bounded run is deterministic: each frame advances a fixed time (one
   // tick unless --frame-dt), however slowly software GL draws it.
-  const double fixed_dt = options_.frame_dt_s > 0 ? options_.frame_dt_s : (bounded ? 0.01 : 0.0);
+  const double fixed_dt =
+      options_.frame_dt_s > 0 ? options_.frame_dt_s : (bounded && !options_.wall_clock ? 0.01 : 0.0);
   auto last = clock::now();
   Rgba8Image screenshot;
   while (!quit_ && !window_.should_close()) {
     window_.poll_events();
-    while (next_scripted_ < script_.size() && script_[next_scripted_].frame <= frame_) {
-      input_.on_key(script_[next_scripted_].glfw_key, 0);  // the real keys' handler
-      print_status(script_[next_scripted_].name);
-      ++next_scripted_;
-    }
+    deliver_scripted_events();
     const auto now = clock::now();
     const double wall_s = std::chrono::duration<double>(now - last).count();
     last = now;
@@ -227,9 +249,11 @@ int App::run() {
     const double elapsed_s = fixed_dt > 0 ? fixed_dt : std::min(wall_s, 0.25);
     if (!view_.paused) sim_->advance(elapsed_s);
     const RealTimeReport& rt = sim_->real_time();
-    if (!bounded && !rt.real_time && !reported_slow_)
-      std::fprintf(stderr, "pdtrack-sandbox: not real time: %d ticks dropped in the last second, %.2f ms per tick\n",
-                   rt.ticks_dropped, rt.physics_ms_per_tick);
+    if (fixed_dt == 0 && !rt.real_time && !reported_slow_)
+      std::fprintf(stderr,
+                   "pdtrack-sandbox: not real time: %d ticks dropped in the last second (frames take %.1f ms; "
+                   "physics %.2f ms per tick; at most 10 ticks per frame)\n",
+                   rt.ticks_dropped, rt.frame_ms, rt.physics_ms_per_tick);
     reported_slow_ = !rt.real_time;
 
     render_frame(elapsed_s);
@@ -244,7 +268,12 @@ int App::run() {
     ctx.last_capture = last_capture_;
     ctx.kp_choices = kp_choices;
     ctx.frames_per_s = frames_per_s_;
+    ctx.fixed_step_s = fixed_dt;
     const PanelRequests req = ui_.draw(*sim_, view_, ctx);
+    int win_w = 0, win_h = 0;
+    window_.window_size(win_w, win_h);
+    // Centre the character in what the panel leaves of the window.
+    camera_.set_lens_shift(view_.panel && win_w > 0 ? std::min(0.45, req.panel_right_px / win_w) : 0.0);
     ui_.end_frame();
     if (last_frame && !options_.screenshot.empty() && options_.screenshot_with_ui) {
       int w = 0, h = 0;

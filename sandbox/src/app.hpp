@@ -56,8 +56,11 @@ class App final : public Controls {
   std::vector<Mesh> simulated_meshes_, desired_meshes_;  // also the picker's
   std::vector<pdtrack::BodyPose> simulated_poses_, desired_poses_;
 
+  void deliver_scripted_events();
+
   std::vector<ScriptedKey> script_;
-  size_t next_scripted_ = 0;
+  std::vector<ScriptedClick> clicks_;
+  size_t next_scripted_ = 0, next_click_ = 0;
   long long frame_ = 0;
   bool quit_ = false, exr_pending_ = false, camera_snapped_ = false;
   int pushed_body_ = -1;

@@ -24,7 +24,11 @@ void OrbitCamera::pan(double dx_px, double dy_px, double height_px) {
 
 void OrbitCamera::zoom(double wheel_steps) { distance_m_ = std::clamp(distance_m_ * std::pow(0.9, wheel_steps), 0.5, 30.0); }
 
-void OrbitCamera::reset() { *this = OrbitCamera{}; }
+void OrbitCamera::reset() {
+  const double shift = lens_shift_ndc_x_;
+  *this = OrbitCamera{};
+  lens_shift_ndc_x_ = shift;
+}
 
 glm::dvec3 OrbitCamera::eye_world_m() const {
   const glm::dvec3 dir(std::cos(pitch_rad_) * std::cos(yaw_rad_), std::cos(pitch_rad_) * std::sin(yaw_rad_),
@@ -37,7 +41,9 @@ glm::mat4 OrbitCamera::view_from_world() const {
 }
 
 glm::mat4 OrbitCamera::clip_from_view(double aspect) const {
-  return glm::mat4(glm::perspective(fov_y_rad_, aspect, near_m(), far_m()));
+  glm::dmat4 p = glm::perspective(fov_y_rad_, aspect, near_m(), far_m());
+  p[2][0] = -lens_shift_ndc_x_;  // x_ndc += shift (w_clip = -z_view)
+  return glm::mat4(p);
 }
 
 Ray OrbitCamera::ray_through(double x_px, double y_px, double width_px, double height_px) const {

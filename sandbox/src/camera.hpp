@@ -25,6 +25,10 @@ class OrbitCamera {
   glm::dvec3 target_world_m() const { return follow_world_m_ + pan_world_m_; }
   glm::dvec3 eye_world_m() const;
 
+  // Moves the image sideways (in NDC x) so that the target shows at the
+  // centre of the part of the window the panel leaves free.
+  void set_lens_shift(double ndc_x) { lens_shift_ndc_x_ = ndc_x; }
+
   glm::mat4 view_from_world() const;
   glm::mat4 clip_from_view(double aspect) const;
   double near_m() const { return 0.05; }
@@ -38,10 +42,11 @@ class OrbitCamera {
   // facing +y; a little more puts it slightly to the character's left (-x).
   double yaw_rad_ = 1.85;
   double pitch_rad_ = 0.18;  // elevation of the eye
-  double distance_m_ = 2.9;
+  double distance_m_ = 3.3;
   double fov_y_rad_ = 0.7;
-  glm::dvec3 follow_world_m_{0.0, 0.0, 0.95};
+  glm::dvec3 follow_world_m_{0.0, 0.0, 0.85};
   glm::dvec3 pan_world_m_{0.0};
+  double lens_shift_ndc_x_ = 0.0;
 };
 
 }  // namespace sandbox

@@ -46,6 +46,7 @@ void ErrorMonitor::add_tick(const pdtrack::Model& model, std::span<const pdtrack
     stats_[s].sum += tick[s].sum;
     if (tick[s].max > stats_[s].max) stats_[s].max = tick[s].max;
     histories_[size_t(s)].push(float(tick[s].mean()));
+    latest_[s] = tick[s].mean();
   }
   ++ticks_;
 }

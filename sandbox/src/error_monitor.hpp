@@ -51,12 +51,16 @@ class ErrorMonitor {
   const RunningStat& stat(Series s) const { return stats_[s]; }
   const History& history(Series s) const { return histories_[s]; }  // per-tick mean over the bodies
   long long ticks() const { return ticks_; }
+  // The last tick's mean over the bodies; reset() leaves it (a status line
+  // printed right after a settings change still shows the state).
+  double latest(Series s) const { return latest_[s]; }
 
  private:
   size_t history_ticks_;
   RunningStat stats_[series_count];
   std::vector<History> histories_;
   long long ticks_ = 0;
+  double latest_[series_count] = {};
 };
 
 }  // namespace sandbox

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <stdexcept>
 
 namespace sandbox {
@@ -59,6 +60,25 @@ std::vector<ScriptedKey> parse_key_script(std::string_view script) {
   }
   std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
   return keys;
+}
+
+std::vector<ScriptedClick> parse_click_script(std::string_view script) {
+  std::vector<ScriptedClick> clicks;
+  size_t pos = 0;
+  while (pos < script.size()) {
+    size_t comma = script.find(',', pos);
+    if (comma == std::string_view::npos) comma = script.size();
+    const std::string entry(script.substr(pos, comma - pos));
+    pos = comma + 1;
+    if (entry.empty()) continue;
+    ScriptedClick c;
+    char tail = 0;
+    if (std::sscanf(entry.c_str(), "%lf:%lf@%d%c", &c.x_px, &c.y_px, &c.frame, &tail) != 3 || c.frame < 0)
+      throw std::invalid_argument("--clicks: '" + entry + "' is not X:Y@FRAME");
+    clicks.push_back(c);
+  }
+  std::stable_sort(clicks.begin(), clicks.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  return clicks;
 }
 
 }  // namespace sandbox

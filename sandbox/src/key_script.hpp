@@ -15,6 +15,14 @@ struct ScriptedKey {
   std::string name;  // as written in the script
 };
 
+// Scripted left clicks "320:180@60" (window coordinates, origin top-left):
+// a press and a release at the same place, which the input takes as a click.
+struct ScriptedClick {
+  int frame = 0;
+  double x_px = 0, y_px = 0;
+};
+std::vector<ScriptedClick> parse_click_script(std::string_view script);
+
 // Key names: a digit or letter, F1..F12, "space", "period" (or "."),
 // "[", "]" (or "bracketleft", "bracketright"), "escape". Case-insensitive.
 std::optional<int> glfw_key_from_name(std::string_view name);

@@ -18,6 +18,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--beta", o.beta, "Linear Compensation weight beta")->check(CLI::Range(0.0, 1.0));
   app.add_option("--kp", o.kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
   app.add_option("--keys", o.keys, "scripted keys KEY@FRAME,... e.g. \"2@50,3@100,F12@110\"");
+  app.add_option("--clicks", o.clicks, "scripted left clicks X:Y@FRAME,... (window coordinates): push the body there");
   app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
   app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
   app.add_option("--data", o.data_dir, "the project's data folder (for the default motion)");
@@ -25,6 +26,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_flag("--check-gl", o.check_gl, "count GL errors (debug output + glGetError per frame); exit 3 if any");
   app.add_option("--frame-dt", o.frame_dt_s, "simulated seconds per frame (default: wall clock; with --frames one 10 ms tick)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--wall-clock", o.wall_clock, "with --frames: advance by the wall clock, as interactively (real-time check)");
   app.add_flag("--hide-panel", o.hide_panel, "start with the panel hidden (Tab)");
   app.add_flag("--targets", o.show_targets, "show Linear Compensation's targets (T)");
   bool no_vsync = false;

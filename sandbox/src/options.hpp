@@ -19,11 +19,13 @@ struct Options {
   pdtrack::ReferenceFrame reference = pdtrack::ReferenceFrame::world;
   double scale = 1.0, beta = 1.0, kp = 200.0;
   std::string keys;                            // scripted keys "2@50,3@100"
+  std::string clicks;                          // scripted clicks "320:180@60"
   int width = 1280, height = 720;
   std::filesystem::path data_dir;              // the project's data/ (default motion)
   std::filesystem::path capture_dir = ".";     // where F12 writes
   bool check_gl = false;                       // fail (exit 3) on any GL error
   double frame_dt_s = 0;                       // simulated seconds per frame; 0: the wall clock (with --frames: one tick)
+  bool wall_clock = false;                     // with --frames: still the wall clock (measures real time)
   bool hide_panel = false;
   bool show_targets = false;
   bool vsync = true;

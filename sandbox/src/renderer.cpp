@@ -26,7 +26,7 @@ constexpr glm::vec3 simulated_linear(0.72f, 0.03f, 0.02f);   // Figure 4: the ac
 constexpr glm::vec3 pushed_linear(1.0f, 0.25f, 0.04f);
 constexpr glm::vec3 desired_linear(0.92f, 0.92f, 0.92f);     // Figure 4: the desired pose in white
 constexpr float desired_alpha = 0.72f;
-constexpr float desired_xray_alpha = 0.3f;
+constexpr float desired_xray_alpha = 0.16f;
 constexpr float shadow_alpha = 0.38f;
 const glm::vec3 to_light_world = glm::normalize(glm::vec3(0.35f, 0.55f, 1.0f));
 
@@ -321,13 +321,15 @@ void Renderer::render(const SceneView& view, int w, int h) {
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     set_colour(desired_linear, desired_alpha, true);
     draw_character(desired_, view.desired_poses);
-    glDisable(GL_POLYGON_OFFSET_FILL);
     // X-ray: where the red hides the ghost (a scaled, larger character
     // contains it) a faint white still shows the desired pose through it.
+    // With the same depth offset, surfaces that coincide with the red are
+    // consistently "behind" it (tinted), instead of z-fighting in stripes.
     glDepthFunc(GL_GREATER);
     set_colour(desired_linear, desired_xray_alpha, true);
     draw_character(desired_, view.desired_poses);
     glDepthFunc(GL_LEQUAL);
+    glDisable(GL_POLYGON_OFFSET_FILL);
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
   }

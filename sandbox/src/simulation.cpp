@@ -63,24 +63,29 @@ void Simulation::replace_motion(pdtrack::RetargetedMotion motion) {
 }
 
 void Simulation::set_method(pdtrack::ErrorMethod method) {
+  if (settings_.method == method) return;  // nothing changes: the running measures go on
   settings_.method = method;
   tracker_->set_method(method);
   errors_.reset();  // the running measures are per method, as the paper's tables
 }
 
 void Simulation::set_beta(double beta) {
-  settings_.beta = std::clamp(beta, 0.0, 1.0);
+  beta = std::clamp(beta, 0.0, 1.0);
+  if (settings_.beta == beta) return;
+  settings_.beta = beta;
   tracker_->set_beta(settings_.beta);
   errors_.reset();
 }
 
 void Simulation::set_reference(pdtrack::ReferenceFrame frame) {
+  if (settings_.reference == frame) return;  // nothing changes: the running measures go on
   settings_.reference = frame;
   tracker_->set_reference(frame);
   errors_.reset();
 }
 
 void Simulation::set_kp(double kp) {
+  if (settings_.kp == kp) return;  // nothing changes: the running measures go on
   settings_.kp = kp;
   tracker_->set_gains(pdtrack::Gains::critically_damped(kp));
   errors_.reset();
@@ -109,14 +114,16 @@ int Simulation::advance(double elapsed_s) {
   window_wall_s_ += elapsed_s;
   window_physics_s_ += physics_s;
   window_ticks_ += ran;
+  ++window_calls_;
   window_dropped_ += std::max(0, due - ran);  // PhysicsWorld::advance drops a backlog past max_ticks
   if (window_wall_s_ >= 1.0) {
     real_time_report_.ticks_run = window_ticks_;
     real_time_report_.ticks_dropped = window_dropped_;
     real_time_report_.physics_ms_per_tick = window_ticks_ ? 1e3 * window_physics_s_ / window_ticks_ : 0.0;
+    real_time_report_.frame_ms = 1e3 * window_wall_s_ / window_calls_;
     real_time_report_.real_time = window_dropped_ == 0 && window_physics_s_ < window_wall_s_;
     window_wall_s_ = window_physics_s_ = 0;
-    window_ticks_ = window_dropped_ = 0;
+    window_ticks_ = window_dropped_ = window_calls_ = 0;
   }
   return ran;
 }

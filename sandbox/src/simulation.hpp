@@ -28,6 +28,7 @@ struct RealTimeReport {
   bool real_time = true;
   int ticks_run = 0, ticks_dropped = 0;  // in the last complete window
   double physics_ms_per_tick = 0;        // wall time the ticks took
+  double frame_ms = 0;                   // mean wall time between advance() calls (display frames)
 };
 
 class Simulation {
@@ -96,7 +97,7 @@ class Simulation {
   ErrorMonitor errors_;
   // Real-time bookkeeping over one-second windows.
   double window_wall_s_ = 0, window_physics_s_ = 0;
-  int window_ticks_ = 0, window_dropped_ = 0;
+  int window_ticks_ = 0, window_dropped_ = 0, window_calls_ = 0;
   RealTimeReport real_time_report_;
 };
 

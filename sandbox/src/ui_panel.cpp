@@ -84,9 +84,11 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
   draw_help(view);
   if (!view.panel) return req;
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowSizeConstraints(ImVec2(330, 0), ImVec2(420, std::max(100.0f, vp->WorkSize.y - 20)));
   ImGui::SetNextWindowBgAlpha(0.85f);
-  ImGui::Begin("pdtrack", &view.panel, ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Begin("pdtrack", &view.panel, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize);
+  req.panel_right_px = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
 
   // Clip picker.
   const char* current = ctx.clips.empty() ? "(none)" : ctx.clips[size_t(ctx.current_clip)].label.c_str();
@@ -101,11 +103,15 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
   const RealTimeReport& rt = sim.real_time();
   if (view.paused)
     ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "paused (Space)");
+  else if (ctx.fixed_step_s > 0)
+    ImGui::Text("fixed step: %.1f ms of clip per frame (--frames)", 1e3 * ctx.fixed_step_s);
+  else if (rt.ticks_run == 0)
+    ImGui::TextUnformatted("real time: measuring...");
   else if (rt.real_time)
     ImGui::Text("real time: %d ticks/s, %.2f ms/tick, %.0f fps", rt.ticks_run, rt.physics_ms_per_tick, ctx.frames_per_s);
   else
-    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "NOT real time: %d ticks dropped/s, %.2f ms/tick", rt.ticks_dropped,
-                       rt.physics_ms_per_tick);
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "NOT real time: %d ticks dropped/s (%.0f ms frames)", rt.ticks_dropped,
+                       rt.frame_ms);
   if (tracker.status().divergence_events > 0)
     ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "divergences: %d", tracker.status().divergence_events);
 
@@ -157,24 +163,9 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
   if (ImGui::Button("save EXR")) req.save_exr = true;
   if (!ctx.last_capture.empty()) ImGui::TextDisabled("saved %s", ctx.last_capture.c_str());
 
-  section("tracking error (per tick, mean over bodies)");
+  section("tracking error (paper sec. 4.1): running mean / max");
   const ErrorMonitor& e = sim.errors();
-  struct Plot {
-    ErrorMonitor::Series series;
-    const char* label;
-    const char* unit;
-  };
-  const Plot plots[] = {{ErrorMonitor::linear_all, "linear all", "cm"},
-                        {ErrorMonitor::linear_leaf, "linear leaf", "cm"},
-                        {ErrorMonitor::angular_all, "angular all", "deg"},
-                        {ErrorMonitor::angular_leaf, "angular leaf", "deg"}};
-  for (const Plot& p : plots) {
-    e.history(p.series).read(plot_buffer_);
-    char overlay[48];
-    std::snprintf(overlay, sizeof overlay, "%.2f %s", plot_buffer_.empty() ? 0.0f : plot_buffer_.back(), p.unit);
-    ImGui::PlotLines(p.label, plot_buffer_.data(), int(plot_buffer_.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 42));
-  }
-  ImGui::Text("since the last change: %lld ticks", e.ticks());
+  ImGui::Text("%lld ticks (reset by any change)", e.ticks());
   if (ImGui::BeginTable("stats", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
     for (const char* h : {"", "mean ang", "mean lin", "max ang", "max lin"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
@@ -195,6 +186,22 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
       ImGui::Text("%.2f cm", e.stat(s.second).max);
     }
     ImGui::EndTable();
+  }
+  ImGui::TextDisabled("per tick, mean over the bodies (last 5 s):");
+  struct Plot {
+    ErrorMonitor::Series series;
+    const char* label;
+    const char* unit;
+  };
+  const Plot plots[] = {{ErrorMonitor::linear_all, "linear all", "cm"},
+                        {ErrorMonitor::linear_leaf, "linear leaf", "cm"},
+                        {ErrorMonitor::angular_all, "angular all", "deg"},
+                        {ErrorMonitor::angular_leaf, "angular leaf", "deg"}};
+  for (const Plot& p : plots) {
+    e.history(p.series).read(plot_buffer_);
+    char overlay[48];
+    std::snprintf(overlay, sizeof overlay, "%.2f %s", plot_buffer_.empty() ? 0.0f : plot_buffer_.back(), p.unit);
+    ImGui::PlotLines(p.label, plot_buffer_.data(), int(plot_buffer_.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 30));
   }
   ImGui::TextDisabled("H: help");
   ImGui::End();

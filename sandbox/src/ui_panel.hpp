@@ -34,12 +34,14 @@ struct PanelContext {
   std::string last_capture;  // the last F12 file
   std::span<const double> kp_choices;
   double frames_per_s = 0;
+  double fixed_step_s = 0;  // > 0: a fixed time per frame (bounded run), real time does not apply
 };
 
 struct PanelRequests {
   int select_clip = -1;
   std::optional<double> scale;
   bool save_exr = false, restart = false;
+  double panel_right_px = 0;  // where the panel ends (0 when hidden)
 };
 
 // The method as the panel reports it, read from the tracker's live options

@@ -49,6 +49,12 @@ add_test(NAME sandbox_key_switching
   COMMAND ${_run} keys --frames 110 ${_window} --keys "2@40,3@80,1@100"
           --expect-status "${_check} status @LOG@ 40:world 80:lincomp 100:local")
 
+# A click on a body pushes it through the picker and the pre-tick callback:
+# the linear error rises (key 1 is a no-op that prints the status).
+add_test(NAME sandbox_click_push
+  COMMAND ${_run} push --frames 32 ${_window} --hide-panel --clicks "320:180@20" --keys "1@20,1@31"
+          --expect-status "${_check} pushed @LOG@ 20 31")
+
 # F12 writes an EXR of the window's size with finite colour and depth.
 add_test(NAME sandbox_exr_capture
   COMMAND ${_run} exr --frames 40 ${_window} --keys "F12@30" --capture-dir ${_work}/exr
@@ -56,10 +62,11 @@ add_test(NAME sandbox_exr_capture
 
 # No GL error over 600 frames (debug output + glGetError each frame).
 add_test(NAME sandbox_no_gl_errors
-  COMMAND ${_run} gl --frames 600 ${_window} --check-gl --targets --method lincomp --keys "S@200,2@300,N@400,R@500")
+  COMMAND ${_run} gl --frames 600 ${_window} --check-gl --targets --method lincomp --keys "S@200,2@300,N@400,R@500,H@510,]@520,[@530,G@540,space@550,.@560,space@570,F12@580"
+          --clicks "320:180@450" --capture-dir ${_work}/gl_exr)
 
-set_tests_properties(sandbox_key_switching sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
+set_tests_properties(sandbox_key_switching sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
 
 # One Xvfb at a time: concurrent `xvfb-run -a` can race for a display number.
 set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp
-  sandbox_key_switching sandbox_exr_capture sandbox_no_gl_errors PROPERTIES RESOURCE_LOCK xvfb)
+  sandbox_key_switching sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES RESOURCE_LOCK xvfb)

@@ -5,6 +5,8 @@
 //   exr FILE.exr WIDTH HEIGHT              size, finite colour and depth
 //   status LOG FRAME:METHOD...             scripted-key status lines: the method
 //                                          reported and a clip time that was not reset
+//   pushed LOG BEFORE AFTER                a push between two status lines' frames
+//                                          raised the linear error
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "image_files.hpp"
@@ -73,19 +76,44 @@ int exr(const char* file, int width, int height) {
   return 0;
 }
 
-int status(const char* log, int argc, char** argv) {
+struct StatusLine {
+  std::string method;
+  double clip_time = 0, linear_cm = 0;
+};
+
+// "frame F key K method M clip_time T ... linear_cm L" lines by frame.
+std::map<long, StatusLine> read_status(const char* log) {
   std::ifstream in(log);
-  if (!in) return fail(std::string("cannot read ") + log);
-  std::map<long, std::pair<std::string, double>> lines;  // frame -> method, clip time
+  if (!in) throw std::runtime_error(std::string("cannot read ") + log);
+  std::map<long, StatusLine> lines;
   for (std::string line; std::getline(in, line);) {
     std::istringstream s(line);
-    std::string w, key, method_w, method, time_w;
+    std::string first;
     long frame = 0;
-    double t = 0;
-    if (s >> w >> frame >> key >> key >> method_w >> method >> time_w >> t && w == "frame" && method_w == "method" &&
-        time_w == "clip_time")
-      lines[frame] = {method, t};
+    if (!(s >> first >> frame) || first != "frame") continue;
+    StatusLine l;
+    bool has_method = false;
+    for (std::string name, value; s >> name >> value;) {
+      if (name == "method") l.method = value, has_method = true;
+      if (name == "clip_time") l.clip_time = std::stod(value);
+      if (name == "linear_cm") l.linear_cm = std::stod(value);
+    }
+    if (has_method) lines[frame] = l;
   }
+  return lines;
+}
+
+int pushed(const char* log, long before, long after) {
+  const auto lines = read_status(log);
+  if (!lines.count(before) || !lines.count(after)) return fail("no status lines for both frames");
+  const double a = lines.at(before).linear_cm, b = lines.at(after).linear_cm;
+  std::printf("linear error %.3f cm at frame %ld, %.3f cm at frame %ld\n", a, before, b, after);
+  return b > a + 1.0 ? 0 : fail("the push did not move the character off the desired motion");
+}
+
+int status(const char* log, int argc, char** argv) {
+  std::map<long, std::pair<std::string, double>> lines;  // frame -> method, clip time
+  for (const auto& [frame, l] : read_status(log)) lines[frame] = {l.method, l.clip_time};
   double last_t = -1;
   for (int k = 0; k < argc; ++k) {
     const std::string e = argv[k];
@@ -114,6 +142,7 @@ int main(int argc, char** argv) {
     if (cmd == "differ" && argc == 5) return differ(argv[2], argv[3], std::atol(argv[4]));
     if (cmd == "exr" && argc == 5) return exr(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
     if (cmd == "status" && argc >= 4) return status(argv[2], argc - 3, argv + 3);
+    if (cmd == "pushed" && argc == 5) return pushed(argv[2], std::atol(argv[3]), std::atol(argv[4]));
   } catch (const std::exception& e) {
     return fail(e.what());
   }
