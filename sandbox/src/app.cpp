@@ -44,6 +44,8 @@ App::App(const Options& options)
   clicks_ = parse_click_script(options_.clicks);
   view_.panel = !options_.hide_panel;
   view_.targets = options_.show_targets;
+  view_.desired = !options_.hide_desired;
+  view_.simulated = !options_.hide_simulated;
   if (options_.motions.empty()) {
     clips_.push_back({default_motion_file(options_.data_dir), ""});
   } else {

@@ -28,6 +28,8 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--wall-clock", o.wall_clock, "with --frames: advance by the wall clock, as interactively (real-time check)");
   app.add_flag("--hide-panel", o.hide_panel, "start with the panel hidden (Tab)");
+  app.add_flag("--hide-desired", o.hide_desired, "do not draw the desired (white) character");
+  app.add_flag("--hide-simulated", o.hide_simulated, "do not draw the simulated (red) character");
   app.add_flag("--targets", o.show_targets, "show Linear Compensation's targets (T)");
   bool no_vsync = false;
   app.add_flag("--no-vsync", no_vsync, "do not wait for the display's refresh");

@@ -28,6 +28,7 @@ struct Options {
   bool wall_clock = false;                     // with --frames: still the wall clock (measures real time)
   bool hide_panel = false;
   bool show_targets = false;
+  bool hide_desired = false, hide_simulated = false;
   bool vsync = true;
 };
 

@@ -37,6 +37,24 @@ foreach(method local world lincomp)
   set_tests_properties(sandbox_screenshot_${method} PROPERTIES FIXTURES_SETUP screenshot_${method} TIMEOUT 120)
   set_tests_properties(sandbox_screenshot_${method}_colours PROPERTIES FIXTURES_REQUIRED screenshot_${method})
 endforeach()
+# Controls for the colour classes: with one character hidden, the scene has
+# next to none of that character's colour (the ground, grid, shadows and
+# highlights are neither red nor white).
+add_test(NAME sandbox_control_no_ghost_run
+  COMMAND ${_run} controls_no_ghost --frames 120 ${_window} --scale 1.1 --hide-panel --hide-desired
+          --screenshot ${_work}/control_no_ghost.png)
+add_test(NAME sandbox_control_no_ghost
+  COMMAND ${_check} colours-at-most ${_work}/control_no_ghost.png 100000 10)
+add_test(NAME sandbox_control_no_red_run
+  COMMAND ${_run} controls_no_red --frames 120 ${_window} --scale 1.1 --hide-panel --hide-simulated
+          --screenshot ${_work}/control_no_red.png)
+add_test(NAME sandbox_control_no_red
+  COMMAND ${_check} colours-at-most ${_work}/control_no_red.png 10 100000)
+set_tests_properties(sandbox_control_no_ghost_run PROPERTIES FIXTURES_SETUP control_no_ghost TIMEOUT 120)
+set_tests_properties(sandbox_control_no_ghost PROPERTIES FIXTURES_REQUIRED control_no_ghost)
+set_tests_properties(sandbox_control_no_red_run PROPERTIES FIXTURES_SETUP control_no_red TIMEOUT 120)
+set_tests_properties(sandbox_control_no_red PROPERTIES FIXTURES_REQUIRED control_no_red)
+
 foreach(other local world)
   add_test(NAME sandbox_screenshots_differ_lincomp_${other}
     COMMAND ${_check} differ ${_work}/screenshot_lincomp.png ${_work}/screenshot_${other}.png 200)
@@ -69,4 +87,5 @@ set_tests_properties(sandbox_key_switching sandbox_click_push sandbox_exr_captur
 
 # One Xvfb at a time: concurrent `xvfb-run -a` can race for a display number.
 set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp
+  sandbox_control_no_ghost_run sandbox_control_no_red_run
   sandbox_key_switching sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES RESOURCE_LOCK xvfb)

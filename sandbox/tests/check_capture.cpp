@@ -1,6 +1,7 @@
 // pdtrack-sandbox-check: reads what a headless sandbox run wrote and fails
 // (exit 1, with the reason) when it does not show what it must.
 //   colours FILE.png MIN_RED MIN_WHITE     red simulated and white desired pixels
+//   colours-at-most FILE.png RED WHITE     a control: no more of them than this
 //   differ A.png B.png MIN_PIXELS          two screenshots differ
 //   exr FILE.exr WIDTH HEIGHT              size, finite colour and depth
 //   status LOG FRAME:METHOD...             scripted-key status lines: the method
@@ -32,7 +33,7 @@ int fail(const std::string& why) {
   return 1;
 }
 
-int colours(const char* file, long min_red, long min_white) {
+int colours(const char* file, long min_red, long min_white, bool at_most = false) {
   const sandbox::Rgba8Image img = sandbox::read_png(file);
   long red = 0, white = 0;
   for (size_t k = 0; k < img.rgba.size(); k += 4) {
@@ -40,6 +41,11 @@ int colours(const char* file, long min_red, long min_white) {
     white += is_white(&img.rgba[k]);
   }
   std::printf("%s: %dx%d red %ld white %ld\n", file, img.width, img.height, red, white);
+  if (at_most) {
+    if (red > min_red) return fail("red pixels where no red character is drawn");
+    if (white > min_white) return fail("white pixels where no white character is drawn");
+    return 0;
+  }
   if (red < min_red) return fail("too few red (simulated) pixels");
   if (white < min_white) return fail("too few white (desired) pixels");
   return 0;
@@ -139,6 +145,7 @@ int main(int argc, char** argv) {
   try {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd == "colours" && argc == 5) return colours(argv[2], std::atol(argv[3]), std::atol(argv[4]));
+    if (cmd == "colours-at-most" && argc == 5) return colours(argv[2], std::atol(argv[3]), std::atol(argv[4]), true);
     if (cmd == "differ" && argc == 5) return differ(argv[2], argv[3], std::atol(argv[4]));
     if (cmd == "exr" && argc == 5) return exr(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
     if (cmd == "status" && argc >= 4) return status(argv[2], argc - 3, argv + 3);
