@@ -254,8 +254,8 @@ int App::run() {
     if (fixed_dt == 0 && !rt.real_time && !reported_slow_)
       std::fprintf(stderr,
                    "pdtrack-sandbox: not real time: %d ticks dropped in the last second (frames take %.1f ms; "
-                   "physics %.2f ms per tick; at most 10 ticks per frame)\n",
-                   rt.ticks_dropped, rt.frame_ms, rt.physics_ms_per_tick);
+                   "physics %.2f ms per tick; at most %d ticks per frame)\n",
+                   rt.ticks_dropped, rt.frame_ms, rt.physics_ms_per_tick, Simulation::max_ticks_per_frame);
     reported_slow_ = !rt.real_time;
 
     render_frame(elapsed_s);
@@ -299,9 +299,11 @@ int App::run() {
     write_png(options_.screenshot, screenshot);
     std::printf("screenshot %s %dx%d\n", options_.screenshot.c_str(), screenshot.width, screenshot.height);
   }
-  std::printf("done frames %lld ticks %lld method %s clip_time %.2f gl_errors %d divergences %d\n", frame_,
-              sim_->ticks(), reported_method(*sim_).c_str(), sim_->clip_time_s(), gl_check_.errors(),
-              sim_->tracker().status().divergence_events);
+  const RealTimeReport& rt = sim_->real_time();
+  std::printf("done frames %lld ticks %lld method %s clip_time %.2f gl_errors %d divergences %d "
+              "physics_ms_per_tick %.3f frame_ms %.1f ticks_dropped_per_s %d\n",
+              frame_, sim_->ticks(), reported_method(*sim_).c_str(), sim_->clip_time_s(), gl_check_.errors(),
+              sim_->tracker().status().divergence_events, rt.physics_ms_per_tick, rt.frame_ms, rt.ticks_dropped);
   if (options_.check_gl && gl_check_.errors() > 0) {
     std::fprintf(stderr, "pdtrack-sandbox: %d GL errors\n", gl_check_.errors());
     return 3;

@@ -107,7 +107,10 @@ int Simulation::advance(double elapsed_s) {
   const double tick_s = world_->tick_s();
   const int due = int(std::floor((world_->interpolation_alpha() * tick_s + elapsed_s) / tick_s + 1e-9));
   const auto t0 = std::chrono::steady_clock::now();
-  const int ran = world_->advance(elapsed_s);
+  // Up to 25 ticks (0.25 s, the loop's cap on a frame) per frame: a tick
+  // costs tens of microseconds, so a slow display (software GL) need not
+  // slow the simulation down; ticks beyond that are dropped and reported.
+  const int ran = world_->advance(elapsed_s, max_ticks_per_frame);
   const double physics_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (ran > 0) tracker_->read_poses(current_poses_);
 

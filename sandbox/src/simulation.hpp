@@ -64,6 +64,7 @@ class Simulation {
   // as a constant force over `push_ticks` ticks.
   void push(int body, const pdtrack::Vec3& point_world_m, const pdtrack::Vec3& direction_world, double impulse_ns);
   int push_ticks = 10;
+  static constexpr int max_ticks_per_frame = 25;
   bool pushing() const { return push_.has_value(); }
 
   const pdtrack::Tracker& tracker() const { return *tracker_; }
