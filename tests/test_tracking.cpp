@@ -27,17 +27,23 @@ JointSpaceError joint_space_error(Tracker& tracker) {
   return e;
 }
 
-TEST(Tracking, ComputedTorqueStaysOnASmoothTrajectoryOfAll57Dof) {
-  PhysicsWorld world;
-  TrackerOptions options;  // Local error = joint-space PD; kp = 200, kv = 2 sqrt(kp)
-  Tracker tracker(world, test::synthetic_motion(10.0), options);
+// The largest joint-space error over `ticks` steps of the world.
+JointSpaceError worst_error_over(PhysicsWorld& world, Tracker& tracker, int ticks) {
   JointSpaceError worst;
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < ticks; ++k) {
     world.step();
     const JointSpaceError e = joint_space_error(tracker);
     worst.rotation_rad = std::max(worst.rotation_rad, e.rotation_rad);
     worst.root_m = std::max(worst.root_m, e.root_m);
   }
+  return worst;
+}
+
+TEST(Tracking, ComputedTorqueStaysOnASmoothTrajectoryOfAll57Dof) {
+  PhysicsWorld world;
+  TrackerOptions options;  // Local error = joint-space PD; kp = 200, kv = 2 sqrt(kp)
+  Tracker tracker(world, test::synthetic_motion(10.0), options);
+  const JointSpaceError worst = worst_error_over(world, tracker, 1000);
   std::printf("10 s at 100 Hz: max joint error %.3g rad, max root error %.3g m\n", worst.rotation_rad, worst.root_m);
   EXPECT_EQ(tracker.status().divergence_events, 0);
   // The paper's forward differences lead the target by half a tick and the
@@ -47,8 +53,6 @@ TEST(Tracking, ComputedTorqueStaysOnASmoothTrajectoryOfAll57Dof) {
   EXPECT_LT(worst.root_m, 0.01);
 }
 
-// From a still pose with one joint displaced, the error decays as the
-// critically damped e(t) = e0 (1 + w t) exp(-w t), w = sqrt(kp).
 // With differences aligned to Bullet's semi-implicit Euler step and the
 // simulator's velocities, an exact model tracks to round-off: the whole chain
 // (kinematics, RNEA, coordinates, the adapter) is consistent.
@@ -58,13 +62,7 @@ TEST(Tracking, AlignedDifferencesTrackExactly) {
   options.differences = Differences::aligned;
   options.velocity = VelocitySource::simulator;
   Tracker tracker(world, test::synthetic_motion(10.0), options);
-  JointSpaceError worst;
-  for (int k = 0; k < 998; ++k) {
-    world.step();
-    const JointSpaceError e = joint_space_error(tracker);
-    worst.rotation_rad = std::max(worst.rotation_rad, e.rotation_rad);
-    worst.root_m = std::max(worst.root_m, e.root_m);
-  }
+  const JointSpaceError worst = worst_error_over(world, tracker, 998);
   std::printf("aligned: max joint error %.3g rad, max root error %.3g m\n", worst.rotation_rad, worst.root_m);
   EXPECT_LT(worst.rotation_rad, 1e-9);
   // Bullet integrates the base's centre of mass, not the root origin whose
@@ -72,6 +70,8 @@ TEST(Tracking, AlignedDifferencesTrackExactly) {
   EXPECT_LT(worst.root_m, 1e-3);
 }
 
+// From a still pose with one joint displaced, the error decays as the
+// critically damped e(t) = e0 (1 + w t) exp(-w t), w = sqrt(kp).
 TEST(Tracking, InitialOffsetDecaysLikeACriticallyDampedSystem) {
   PhysicsWorld world;
   TrackerOptions options;
