@@ -217,6 +217,10 @@ void parse_hierarchy(Reader& r, BvhDocument& doc) {
   auto open_joint = [&](int parent, int keyword_line) {
     const std::string name(r.rest_of_line());
     if (name.empty()) r.fail(keyword_line, "expected a joint name");
+    // Braces are structure: "ROOT a{{" would name the joint "a{", which no
+    // BVH writer can give back (found by fuzz_bvh's round trip).
+    if (name.find_first_of("{}") != std::string::npos)
+      r.fail(keyword_line, "joint name " + quote_token(name) + " contains a brace");
     if (const auto it = line_of_name.find(name); it != line_of_name.end())
       r.fail(keyword_line, "joint name " + quote_token(name) + " appears twice (first at line " + std::to_string(it->second) + ")");
     if (static_cast<int>(doc.joints.size()) >= bvh_max_joints)
