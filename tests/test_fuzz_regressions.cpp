@@ -4,6 +4,7 @@
 // the normal and sanitizer builds check them too.
 //
 // Findings: SubjectNumberOutOfRangeIsARuntimeError (libFuzzer, fuzz_subject);
+// BvhJointNamesWithBracesAreRefused (libFuzzer, fuzz_bvh's round trip);
 // LongClipsAreRefusedBeforeTheyAreResampled (a hand-written input, while
 // checking the fuzzers' size limits).
 #include <gtest/gtest.h>
@@ -97,6 +98,40 @@ TEST(FuzzRegressions, SubjectNumberOutOfRangeIsARuntimeError) {
       EXPECT_NE(std::string(e.what()).find("crash.json"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos) << e.what();
     }
+  }
+}
+
+// fuzz_bvh, run 2 (docs/reliability.md): "ROOT xd{{" parsed as a joint named
+// "xd{" (the line's last '{' opens the joint); format_bvh wrote "ROOT xd{"
+// back, which parses as "xd" followed by a stray '{'. The round trip broke
+// because a name held structure; names with braces are now refused. The
+// input as libFuzzer wrote it (91 bytes, lone CR line ends,
+// crash-2ef5a1f31d812c8d15b610b665a7d5c5b4fd668e):
+const char bvh_crash_2ef5a1[] =
+    "HIERARCHY\rROOT xd{{\rOFFSET 0 0 0\rCHANNELS 1 Yrotation\r}\rMOTION\rFrames:1\rFrame Time: 1\r45\r\n\r";
+
+TEST(FuzzRegressions, BvhJointNamesWithBracesAreRefused) {
+  const std::string input(bvh_crash_2ef5a1, sizeof bvh_crash_2ef5a1 - 1);
+  ASSERT_EQ(input.size(), 91u);
+  for (const std::string& text :
+       {input, std::string("HIERARCHY\nROOT a}\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 1\n\n")}) {
+    try {
+      parse_bvh(text, "crash.bvh");
+      ADD_FAILURE() << "accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("crash.bvh:2: joint name"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("contains a brace"), std::string::npos) << e.what();
+    }
+  }
+  // A brace after the name, with or without a space, still opens the joint.
+  for (const char* line : {"ROOT Hips {", "ROOT Hips{"}) {
+    std::string text = "HIERARCHY\n";
+    text += line;
+    text += "\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n30\n";
+    const BvhDocument doc = parse_bvh(text, "ok.bvh");
+    ASSERT_EQ(doc.joints.size(), 1u);
+    EXPECT_EQ(doc.joints[0].name, "Hips");
+    EXPECT_EQ(parse_bvh(format_bvh(doc), "again.bvh").joints[0].name, "Hips");
   }
 }
 

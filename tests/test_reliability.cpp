@@ -287,8 +287,11 @@ TEST(TorqueLimit, ASaturatedHandLeavesTheRestOfTheBodyTrackingAsBefore) {
   EXPECT_LE(weak.largest_torque[left_hand], 0.5 * (1 + 1e-12));
   EXPECT_GT(free.largest_torque[left_hand], 1.0);  // the limit binds
   EXPECT_GT(weak.worst[left_hand], 0.5);          // the hand lags (it hangs, nearly)
-  for (size_t i = 0; i < 18; ++i)
-    if (i != left_hand) EXPECT_NEAR(weak.worst[i], free.worst[i], 2e-3) << "body " << i;
+  for (size_t i = 0; i < 18; ++i) {
+    if (i != left_hand) {
+      EXPECT_NEAR(weak.worst[i], free.worst[i], 2e-3) << "body " << i;
+    }
+  }
 }
 
 TEST(TorqueLimit, BoundsEveryJointTorque) {
