@@ -1,4 +1,4 @@
-# System packages only (Debian bookworm); see docs/dependencies.md.
+# System packages only (Debian bookworm), installed by tools/install-deps.sh.
 find_package(PkgConfig REQUIRED)
 # Double-precision Bullet: CMake's own FindBullet finds the float build only.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
