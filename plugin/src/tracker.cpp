@@ -332,8 +332,14 @@ void Tracker::pre_tick(double step_s) {
   if (bad.empty()) {
     tracking_torques(*controller_, *trajectory_, desired, *measured_, options_.error, options_.gains, *workspace_,
                      tau_, compensation_);
-    const long long k = first_bad_value(tau_, Limits::torque);
-    if (k >= 0) bad = describe("torque", k, tau_[static_cast<size_t>(k)]);
+    long long k = first_bad_value(tau_, Limits::torque);
+    if (k >= 0) {
+      bad = describe("torque", k, tau_[static_cast<size_t>(k)]);
+    } else {
+      limit_torques();  // its solve is checked like the torques themselves
+      if ((k = first_bad_value(tau_, Limits::torque)) >= 0)
+        bad = describe("limited torque", k, tau_[static_cast<size_t>(k)]);
+    }
   }
 
   character_->begin_tick();
@@ -346,7 +352,6 @@ void Tracker::pre_tick(double step_s) {
     ++status_.resets;
     report(bad, "character reset to the desired pose");
   } else {
-    limit_torques();
     character_->add_generalized_forces(tau_);
     has_previous_ = true;
   }
