@@ -23,6 +23,9 @@ if(PDTRACK_SANITIZE)
 endif()
 
 include(cmake/Dependencies.cmake)
+if(PDTRACK_BUILD_TESTS)
+  enable_testing()  # before any subdirectory registers tests (sandbox/, bench/)
+endif()
 
 add_subdirectory(plugin)
 if(PDTRACK_BUILD_RUNNER)
@@ -45,7 +48,6 @@ if(_pdtrack_sandbox AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sandbox/CMakeLists.tx
 endif()
 
 if(PDTRACK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(PDTRACK_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
