@@ -158,6 +158,7 @@ struct Trace {
   TrackerStatus status;
   std::vector<GarbageFrame> garbage;
   int push_from = -1, push_to = -1;  // ticks
+  std::vector<std::string> log;       // the guard's log lines (rate-limited by the tracker), the first 40
 };
 
 bool finite(double v) { return std::isfinite(v); }
@@ -176,7 +177,9 @@ Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod metho
   PhysicsWorld world;
   TrackerOptions options;
   options.error.method = method;
-  options.log = [](const std::string&) {};  // counted in the status
+  options.log = [&t](const std::string& line) {
+    if (t.log.size() < 40) t.log.push_back(line);
+  };
   Tracker tracker(world, motion, options);
   const int bodies = tracker.simulated_model().body_count();
   t.ticks = tracker.trajectory().frame_count() - 1;
@@ -318,6 +321,8 @@ struct Row {
   long long nonfinite;
   TrackerStatus status;
   std::vector<int> garbage_counts;
+  std::vector<GarbageFrame> garbage;
+  std::vector<std::string> log;
 };
 
 nlohmann::json to_json(const Row& r) {
@@ -341,7 +346,11 @@ nlohmann::json to_json(const Row& r) {
     nlohmann::json g;
     for (int k = 0; k < 5; ++k) g[garbage_names[k]] = r.garbage_counts[static_cast<size_t>(k)];
     j["garbage_frames"] = g;
+    j["garbage"] = nlohmann::json::array();
+    for (const auto& f : r.garbage)
+      j["garbage"].push_back({{"frame", f.frame}, {"kind", garbage_names[static_cast<int>(f.kind)]}});
   }
+  j["guard_log"] = r.log;
   return j;
 }
 
@@ -409,7 +418,8 @@ int run_violent(const Options& o) {
         const Trace t = simulate(clip, clip_frames, jobs[j].method, d, o, clip_seed, &clean);
         ticks += t.ticks;
         Row r{files[jobs[j].clip].filename().string(), jobs[j].method, d, t.ticks, base_ang, base_lin,
-              recovery(base, t, o, bodies), t.nonfinite + base.nonfinite, t.status, std::vector<int>(5, 0)};
+              recovery(base, t, o, bodies), t.nonfinite + base.nonfinite, t.status, std::vector<int>(5, 0), t.garbage,
+              t.log};
         for (const auto& g : t.garbage) ++r.garbage_counts[static_cast<size_t>(g.kind)];
         results[j].push_back(r);
       }
