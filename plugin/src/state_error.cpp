@@ -1,5 +1,6 @@
 #include "pdtrack/state_error.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -57,7 +58,7 @@ JointError root_referenced_error(int i, const TrajectorySample& d, const Measure
 // measured origin points at z_i, and the rate of the error against it
 // (world frame), which gains the rate of theta'.
 struct Compensated {
-  Quat theta_prime;  // world_from_body
+  Quat theta_prime;  // world_from_body; a positive multiple of a unit quaternion (see below)
   Vec3 edot_world;
 };
 Compensated compensate(int i, const Trajectory& traj, const TrajectorySample& d, const Measurement& m, double beta,
@@ -66,22 +67,32 @@ Compensated compensate(int i, const Trajectory& traj, const TrajectorySample& d,
   const BodyPose& theta = d.poses[u];
   const BodyPose& q = m.poses[u];
   const double d_i = traj.length_m(i);
-  const Vec3 z = world_point(theta, Vec3(0, 0, d_i));       // eq. (6)
-  const Vec3 from_theta = z - theta.origin_world_m;          // length d_i along theta's +z
-  const Vec3 from_q = z - q.origin_world_m;
+  // theta's +z in the world: z_i is d_i along it from theta's origin, eq. (6).
+  const Vec3 axis_theta = rotated_unit_z(theta.world_from_body);
+  const Vec3 z = theta.origin_world_m + d_i * axis_theta;
+  const Vec3 from_q = z - q.origin_world_m;  // r_q of eq. (7), not normalised
+  // eq. (7)-(8): R' takes r_theta onto r_q, axis r_theta x r_q, angle
+  // acos(r_theta . r_q). For beta = 1 (the paper's) a positive multiple of
+  // it: theta' below is used only through rotation_vector, which does not
+  // see the norm, and is normalised for the display target alone; this keeps
+  // a square root and a division off each body's chain (docs/performance.md).
   Quat compensation = identity_quat();
-  const double len_q = glm::length(from_q);
-  if (d_i > 0 && len_q > 1e-9 * d_i) {
-    // eq. (7)-(8); R' takes r_theta onto r_q: axis r_theta x r_q, angle acos(r_theta . r_q).
-    compensation = rotation_between_unit_vectors(from_theta / d_i, from_q / len_q, beta);
-  }
+  if (d_i > 0 && glm::dot(from_q, from_q) > 1e-18 * d_i * d_i)
+    compensation = beta == 1.0 ? half_way_quaternion(axis_theta, from_q) : rotation_between(axis_theta, from_q, beta);
   const Quat theta_prime = compensation * theta.world_from_body;  // eq. (9)
   const Vec3 edot_linear = d.velocities[u].origin_velocity_world - m.velocities[u].origin_velocity_world;
   Vec3 edot = d.velocities[u].omega_world - m.velocities[u].omega_world;  // eq. (10)
   // The rate of theta' relative to theta: the direction z - q_p turns at
-  // (z - theta_p) x edot_p / d^2 to first order (docs/methods.md derives it).
-  if (d_i > 0) edot += beta * glm::cross(from_theta, edot_linear) / (d_i * d_i);
-  if (out) *out = {z, theta_prime, true};
+  // (z - theta_p) x edot_p / d^2 = r_theta x edot_p / d to first order
+  // (docs/methods.md derives it).
+  if (d_i > 0) edot += (beta / d_i) * glm::cross(axis_theta, edot_linear);
+  if (out) {
+    // Field by field: an aggregate assignment here went through a stack
+    // temporary whose wide reloads stalled on its narrow stores (perf).
+    out->target_world_m = z;
+    out->compensated = glm::normalize(theta_prime);
+    out->active = true;
+  }
   return {theta_prime, edot};
 }
 
