@@ -8,79 +8,20 @@
 #include <stdexcept>
 
 #include "pdtrack/mass_matrix.hpp"
-#include "pdtrack/model_perturbation.hpp"
+#include "tracker_guard.hpp"
 
 namespace pdtrack {
 namespace {
 
 using Limits = TrackerGuardLimits;
+using guard::check_state;
+using guard::check_world;
+using guard::describe;
+using guard::first_bad_value;
 
 // The log is rate-limited: the first few events, then at most one line a second of simulated time.
 constexpr int log_every_event_first = 20;
 constexpr long long log_interval_ticks = 100;
-
-bool finite(double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; }
-bool finite(const Vec3& v, double limit) { return finite(v.x, limit) && finite(v.y, limit) && finite(v.z, limit); }
-bool finite(const Quat& q) {
-  // Any non-zero finite quaternion is a rotation once normalised; zero or huge ones are not.
-  const double n = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
-  return std::isfinite(n) && n > 1e-12;
-}
-
-// The first bad value of `values` (non-finite or |v| > limit), or -1.
-long long first_bad_value(std::span<const double> values, double limit) {
-  for (size_t k = 0; k < values.size(); ++k)
-    if (!finite(values[k], limit)) return static_cast<long long>(k);
-  return -1;
-}
-
-std::string describe(const char* what, long long k, double v) {
-  char line[160];
-  std::snprintf(line, sizeof line, "%s[%lld] = %g", what, k, v);
-  return line;
-}
-
-// The first bad value of a state (root position, rotations, velocity), described; empty when none.
-std::string check_state(const char* what, const State& s) {
-  const Vec3& p = s.root_position_world_m;
-  for (int k = 0; k < 3; ++k)
-    if (!finite(p[k], Limits::position_m)) return describe((std::string(what) + " root position").c_str(), k, p[k]);
-  for (size_t i = 0; i < s.rotation.size(); ++i) {
-    const Quat& q = s.rotation[i];
-    if (!finite(q)) {
-      char line[200];
-      std::snprintf(line, sizeof line, "%s rotation[%zu] = (%g, %g, %g, %g)", what, i, q.w, q.x, q.y, q.z);
-      return line;
-    }
-  }
-  for (size_t k = 0; k < s.velocity.size(); ++k)
-    if (!finite(s.velocity[k], Limits::velocity))
-      return describe((std::string(what) + " velocity").c_str(), static_cast<long long>(k), s.velocity[k]);
-  return {};
-}
-
-std::string check_world(const char* what, std::span<const BodyPose> poses, std::span<const BodyVelocity> velocities) {
-  for (size_t i = 0; i < poses.size(); ++i) {
-    if (!finite(poses[i].world_from_body) || !finite(poses[i].origin_world_m, Limits::position_m))
-      return describe((std::string(what) + " world pose of body").c_str(), static_cast<long long>(i),
-                      poses[i].origin_world_m.x);
-  }
-  for (size_t i = 0; i < velocities.size(); ++i) {
-    if (!finite(velocities[i].omega_world, Limits::velocity) ||
-        !finite(velocities[i].origin_velocity_world, Limits::velocity))
-      return describe((std::string(what) + " world velocity of body").c_str(), static_cast<long long>(i),
-                      glm::length(velocities[i].omega_world) + glm::length(velocities[i].origin_velocity_world));
-  }
-  return {};
-}
-
-std::string check_sample(const TrajectorySample& d) {
-  std::string bad = check_state("target", *d.state);
-  if (!bad.empty()) return bad;
-  const long long k = first_bad_value(d.acceleration, Limits::acceleration);
-  if (k >= 0) return describe("target acceleration", k, d.acceleration[static_cast<size_t>(k)]);
-  return check_world("target", d.poses, d.velocities);
-}
 
 // Scales a 3-vector block of `tau` down to `limit` in magnitude; true when it did.
 bool clip_block(std::span<double> tau, int offset, double limit) {
@@ -93,37 +34,60 @@ bool clip_block(std::span<double> tau, int offset, double limit) {
 
 }  // namespace
 
+TrackedMotionOptions tracked_motion_options(const TrackerOptions& o) {
+  return {o.scale, o.differences, o.model_error_fraction, o.model_error_seed};
+}
+
+std::shared_ptr<const TrackedMotion> prepare_motion(const RetargetedMotion& motion, const TrackerOptions& options) {
+  return std::make_shared<const TrackedMotion>(motion, tracked_motion_options(options));
+}
+
 Tracker::Tracker(PhysicsWorld& world, const RetargetedMotion& motion, TrackerOptions options)
-    : Tracker(world.bullet(), world.pre_tick(), world.tick_s(), motion, std::move(options)) {}
+    : Tracker(world.bullet(), world.pre_tick(), world.tick_s(), prepare_motion(motion, options), std::move(options)) {}
+
+Tracker::Tracker(PhysicsWorld& world, std::shared_ptr<const TrackedMotion> motion, TrackerOptions options)
+    : Tracker(world.bullet(), world.pre_tick(), world.tick_s(), std::move(motion), std::move(options)) {}
 
 Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s, const RetargetedMotion& motion,
                  TrackerOptions options)
-    : world_(world), hub_(hub), options_(std::move(options)) {
-  if (std::abs(motion.rate_hz * tick_s - 1.0) > 1e-9)
-    throw std::invalid_argument("tracker: the motion's rate (" + std::to_string(motion.rate_hz) +
+    : Tracker(world, hub, tick_s, prepare_motion(motion, options), std::move(options)) {}
+
+Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s,
+                 std::shared_ptr<const TrackedMotion> motion, TrackerOptions options)
+    : world_(world), hub_(hub), options_(std::move(options)), motion_(std::move(motion)) {
+  if (!motion_) throw std::invalid_argument("tracker: no motion (a null TrackedMotion)");
+  const TrackedMotionOptions& built = motion_->options();
+  auto mismatch = [](const char* field, double asked, double built_with) {
+    return std::invalid_argument("tracker: options." + std::string(field) + " (" + std::to_string(asked) +
+                                 ") differs from the shared TrackedMotion's (" + std::to_string(built_with) +
+                                 "): prepare the motion with the same options");
+  };
+  if (options_.scale != built.scale) throw mismatch("scale", options_.scale, built.scale);
+  if (options_.differences != built.differences)
+    throw mismatch("differences", static_cast<double>(options_.differences), static_cast<double>(built.differences));
+  if (options_.model_error_fraction != built.model_error_fraction)
+    throw mismatch("model_error_fraction", options_.model_error_fraction, built.model_error_fraction);
+  if (built.model_error_fraction > 0 && options_.model_error_seed != built.model_error_seed)
+    throw mismatch("model_error_seed", static_cast<double>(options_.model_error_seed),
+                   static_cast<double>(built.model_error_seed));
+  if (std::abs(motion_->rate_hz() * tick_s - 1.0) > 1e-9)
+    throw std::invalid_argument("tracker: the motion's rate (" + std::to_string(motion_->rate_hz()) +
                                 " Hz) differs from the physics tick (" + std::to_string(1.0 / tick_s) + " Hz)");
   if (!(options_.torque_limit >= 0.0)) throw std::invalid_argument("tracker: torque_limit must be >= 0 (0 = off)");
   set_beta(options_.error.beta);
-  original_ = std::make_unique<Model>(build_human_model(motion.subject, motion.skeleton, 1.0));
-  simulated_ = std::make_unique<Model>(build_human_model(motion.subject, motion.skeleton, options_.scale));
-  controller_ = std::make_unique<Model>(
-      options_.model_error_fraction > 0
-          ? perturbed_model(*simulated_, options_.model_error_fraction, options_.model_error_seed)
-          : *simulated_);
-  trajectory_ = std::make_unique<Trajectory>(*original_, motion.frames, motion.rate_hz, options_.differences);
-  character_ = std::make_unique<BulletCharacter>(*simulated_);
-  workspace_ = std::make_unique<ControllerWorkspace>(*controller_);
-  simulated_state_ = State::zero(*simulated_);
-  measured_ = std::make_unique<Measurement>(*simulated_);
-  previous_ = std::make_unique<Measurement>(*simulated_);
-  tau_.assign(static_cast<size_t>(simulated_->dof()), 0.0);
-  compensation_.resize(static_cast<size_t>(simulated_->body_count()));
-  limit_ = std::make_unique<TorqueLimitScratch>(*controller_);
-  held_state_ = State::zero(*original_);
-  zero_acceleration_.assign(static_cast<size_t>(original_->dof()), 0.0);
-  zero_velocities_.assign(static_cast<size_t>(original_->body_count()), BodyVelocity{});
-  if (nearest_valid_frame(0) < 0)
-    throw std::invalid_argument("tracker: the motion has no frame with finite, sensible values to track");
+  const Model& simulated = motion_->simulated_model();
+  character_ = std::make_unique<BulletCharacter>(simulated);
+  workspace_ = std::make_unique<ControllerWorkspace>(motion_->controller_model());
+  simulated_state_ = State::zero(simulated);
+  measured_ = std::make_unique<Measurement>(simulated);
+  previous_ = std::make_unique<Measurement>(simulated);
+  tau_.assign(static_cast<size_t>(simulated.dof()), 0.0);
+  compensation_.resize(static_cast<size_t>(simulated.body_count()));
+  if (options_.torque_limit > 0 || !options_.torque_limit_per_body.empty())
+    limit_ = std::make_unique<TorqueLimitScratch>(motion_->controller_model());
+  held_state_ = State::zero(motion_->trajectory_model());
+  zero_acceleration_.assign(static_cast<size_t>(motion_->trajectory_model().dof()), 0.0);
+  zero_velocities_.assign(static_cast<size_t>(motion_->trajectory_model().body_count()), BodyVelocity{});
   character_->add_to(world_);
   restart(0);
   hub_handle_ = hub_.add([this](double step_s) { pre_tick(step_s); });
@@ -139,21 +103,10 @@ void Tracker::set_beta(double beta) {
   options_.error.beta = beta;
 }
 
-bool Tracker::sample_ok(int frame) const { return check_sample(trajectory_->sample(frame)).empty(); }
-
-int Tracker::nearest_valid_frame(int frame) const {
-  const int n = trajectory_->frame_count();
-  for (int d = 0; d < n; ++d) {
-    if (frame + d < n && sample_ok(frame + d)) return frame + d;
-    if (frame - d >= 0 && d > 0 && sample_ok(frame - d)) return frame - d;
-  }
-  return -1;
-}
-
 void Tracker::restart(int frame) {
-  frame_ = std::clamp(frame, 0, trajectory_->frame_count() - 1);
-  const int valid = nearest_valid_frame(frame_);  // >= 0: the constructor checked
-  character_->set_state(trajectory_->state(valid));
+  frame_ = std::clamp(frame, 0, trajectory().frame_count() - 1);
+  const int valid = motion_->nearest_valid_frame(frame_);  // >= 0: TrackedMotion checked
+  character_->set_state(trajectory().state(valid));
   last_valid_frame_ = valid;
   has_previous_ = false;
 }
@@ -180,7 +133,7 @@ void Tracker::report(const std::string& what, const char* recovery) {
 // The last valid desired pose with zero velocity and acceleration: a still target.
 void Tracker::hold_target(int frame) {
   if (held_frame_ == frame) return;
-  const State& s = trajectory_->state(frame);
+  const State& s = trajectory().state(frame);
   held_state_.root_position_world_m = s.root_position_world_m;
   held_state_.rotation = s.rotation;
   std::fill(held_state_.velocity.begin(), held_state_.velocity.end(), 0.0);
@@ -243,7 +196,8 @@ bool cholesky_solve(std::vector<double>& A, std::vector<double>& b, size_t n) {
 void Tracker::limit_torques() {
   // Blocks of 3 coordinates, each with its limit: the root's moment and
   // force (offsets 0 and 3), then each joint's torque.
-  const int bodies = simulated_->body_count();
+  if (!limit_) return;  // no limit configured (the scratch exists exactly when one is)
+  const int bodies = simulated_model().body_count();
   auto limit_of = [&](int i) {
     const auto u = static_cast<size_t>(i);
     return u < options_.torque_limit_per_body.size() && options_.torque_limit_per_body[u] >= 0
@@ -263,7 +217,7 @@ void Tracker::limit_torques() {
   ++status_.torque_limited_ticks;
 
   TorqueLimitScratch& w = *limit_;
-  const Model& model = *controller_;
+  const Model& model = controller_model();
   const auto dof = static_cast<size_t>(model.dof());
   mass_matrix(model, measured_->state, w.mass, w.H);
   const auto cmd = workspace_->commanded_acceleration();
@@ -302,27 +256,37 @@ void Tracker::limit_torques() {
 
 void Tracker::pre_tick(double step_s) {
   ++status_.ticks;
-  if (frame_ >= trajectory_->frame_count() - 1 && options_.loop) restart(0);
-  const int n = std::min(frame_, trajectory_->frame_count() - 1);
+  const Trajectory& trajectory = motion_->trajectory();
+  const int last = trajectory.frame_count() - 1;
+  if (frame_ >= last && options_.loop) restart(0);
+  const int n = std::min(frame_, last);
 
-  // 1. The target: a corrupt frame is never tracked, nor reset to.
-  TrajectorySample desired = trajectory_->sample(n);
-  if (const std::string bad = check_sample(desired); bad.empty()) {
-    last_valid_frame_ = n;
-  } else {
+  // 1. The target. A corrupt frame is never tracked, nor reset to (the
+  // TrackedMotion checked every frame once). Once a non-looping clip has
+  // reached its last frame the motion has ended: its pose is held at rest,
+  // since that frame's velocity and acceleration would have the character
+  // strain after a pose that no longer moves.
+  TrajectorySample desired = trajectory.sample(n);
+  const bool valid = motion_->frame_valid(n);
+  if (valid) last_valid_frame_ = n;
+  if (!valid || finished()) {
     hold_target(last_valid_frame_);
-    const TrajectorySample last = trajectory_->sample(last_valid_frame_);
-    desired = TrajectorySample{&held_state_, zero_acceleration_, last.poses, zero_velocities_};
-    ++status_.held_targets;
-    report(bad, ("holding the target of frame " + std::to_string(last_valid_frame_) + ", at rest").c_str());
+    desired = TrajectorySample{&held_state_, zero_acceleration_, trajectory.sample(last_valid_frame_).poses,
+                               zero_velocities_};
   }
+  if (!valid) {
+    ++status_.held_targets;
+    report(motion_->frame_problem(n),
+           ("holding the target of frame " + std::to_string(last_valid_frame_) + ", at rest").c_str());
+  }
+  last_tracked_frame_ = last_valid_frame_;
 
   // 2. The measured state (Bullet's, after whatever the last step and the game did).
   character_->read_state(simulated_state_);
   std::string bad = check_state("state", simulated_state_);
   if (bad.empty()) {
     std::swap(measured_, previous_);
-    measure(*simulated_, simulated_state_, options_.velocity, has_previous_ ? previous_.get() : nullptr, step_s,
+    measure(simulated_model(), simulated_state_, options_.velocity, has_previous_ ? previous_.get() : nullptr, step_s,
             *measured_);
     bad = check_state("measured", measured_->state);
     if (bad.empty()) bad = check_world("measured", measured_->poses, measured_->velocities);
@@ -330,7 +294,7 @@ void Tracker::pre_tick(double step_s) {
 
   // 3. The torques.
   if (bad.empty()) {
-    tracking_torques(*controller_, *trajectory_, desired, *measured_, options_.error, options_.gains, *workspace_,
+    tracking_torques(controller_model(), trajectory, desired, *measured_, options_.error, options_.gains, *workspace_,
                      tau_, compensation_);
     long long k = first_bad_value(tau_, Limits::torque);
     if (k >= 0) {
@@ -355,7 +319,7 @@ void Tracker::pre_tick(double step_s) {
     character_->add_generalized_forces(tau_);
     has_previous_ = true;
   }
-  if (frame_ < trajectory_->frame_count() - 1 || options_.loop) ++frame_;
+  if (frame_ < last || options_.loop) ++frame_;
 }
 
 }  // namespace pdtrack

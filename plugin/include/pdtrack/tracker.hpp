@@ -7,6 +7,12 @@
 //   pdtrack::Tracker tracker(world, pdtrack::load_motion("data/motions/default_punch_kick.json"));
 //   tracker.set_method(pdtrack::ErrorMethod::linear_compensation);
 //   while (game_runs) world.advance(frame_seconds);                // the tracker runs every tick
+//
+// Many characters on one clip share its TrackedMotion (the models and the
+// trajectory, tracked_motion.hpp):
+//
+//   auto prepared = pdtrack::prepare_motion(motion, options);
+//   for (int k = 0; k < n; ++k) crowd.push_back(std::make_unique<pdtrack::Tracker>(world, prepared, options));
 #include <functional>
 #include <memory>
 #include <span>
@@ -18,6 +24,8 @@
 #include "pdtrack/measurement.hpp"
 #include "pdtrack/motion.hpp"
 #include "pdtrack/physics_world.hpp"
+#include "pdtrack/tracked_motion.hpp"
+#include "pdtrack/tracker_guard_limits.hpp"
 #include "pdtrack/trajectory.hpp"
 
 namespace pdtrack {
@@ -25,12 +33,16 @@ namespace pdtrack {
 struct TrackerOptions {
   ErrorSettings error;
   Gains gains;
+  // These four shape the TrackedMotion (tracked_motion.hpp); a tracker
+  // given a shared one checks that they agree with it.
   double scale = 1.0;                 // the simulated model's kinematic dimensions (paper: 1.0 and 1.1)
-  VelocitySource velocity = VelocitySource::backward_difference;
   Differences differences = Differences::paper;
-  bool loop = false;                  // restart at the first frame after the last; else hold the last
   double model_error_fraction = 0.0;  // the controller's model masses/inertias off by +-fraction
   std::uint64_t model_error_seed = 1;
+  VelocitySource velocity = VelocitySource::backward_difference;
+  // Restart at the first frame after the last; else, once the last frame
+  // is reached, hold its pose at rest (zero velocity and acceleration).
+  bool loop = false;
   // Per-joint torque limit (N m; the root's force in N): 0 = off (default).
   // A joint's torque vector (and the root's moment and force, each) is held
   // to this magnitude as a saturated actuator; the other joints' torques
@@ -60,23 +72,24 @@ struct TrackerStatus {
   long long torque_limited_ticks = 0;  // ticks where torque_limit scaled down some joint's torque
 };
 
-// What the guard calls absurd: values past these are no motion but a
-// diverging simulation or a corrupt asset (any component, SI units).
-struct TrackerGuardLimits {
-  static constexpr double position_m = 1e6;      // |root position| coordinates, measured or desired
-  static constexpr double velocity = 1e4;        // rad/s or m/s, generalised and world velocities
-  static constexpr double acceleration = 1e6;    // rad/s^2 or m/s^2, the desired (feed-forward) one
-  static constexpr double torque = 1e7;          // N m or N, the computed generalised forces
-};
+// The TrackedMotion that `options` asks for (its scale, differences and model error).
+TrackedMotionOptions tracked_motion_options(const TrackerOptions& options);
+// Builds it, to share between trackers made with the same options.
+std::shared_ptr<const TrackedMotion> prepare_motion(const RetargetedMotion& motion, const TrackerOptions& options = {});
 
 class Tracker {
  public:
   // Adds the character to `world` and registers on its pre-tick hub. The
   // trajectory's rate must be the world's tick rate.
   Tracker(PhysicsWorld& world, const RetargetedMotion& motion, TrackerOptions options = {});
+  // Shares a prepared motion; throws std::invalid_argument when `options`
+  // asks for another one (scale, differences, model error).
+  Tracker(PhysicsWorld& world, std::shared_ptr<const TrackedMotion> motion, TrackerOptions options = {});
   // For a game that owns its Bullet world: the hub must be installed on it
   // (PreTickHub::install_on) and the world must step `tick_s` per internal step.
   Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s, const RetargetedMotion& motion,
+          TrackerOptions options = {});
+  Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s, std::shared_ptr<const TrackedMotion> motion,
           TrackerOptions options = {});
   ~Tracker();
   Tracker(const Tracker&) = delete;
@@ -94,13 +107,20 @@ class Tracker {
   void restart(int frame = 0);
   // The trajectory frame the simulated state is at now (the next tick tracks it).
   int frame() const { return frame_; }
-  double time_s() const { return frame_ * trajectory_->step_s(); }
-  bool finished() const { return !options_.loop && frame_ >= trajectory_->frame_count() - 1; }
+  double time_s() const { return frame_ * trajectory().step_s(); }
+  // True once a non-looping clip's state has reached its last frame: there
+  // is no motion left, and from then on the tracker holds that pose at rest.
+  bool finished() const { return !options_.loop && frame_ >= trajectory().frame_count() - 1; }
+  // The frame whose desired sample the last tick tracked (or held: at the
+  // end of the clip, or the guard's last valid one); -1 before the first tick.
+  int last_tracked_frame() const { return last_tracked_frame_; }
 
-  const Model& simulated_model() const { return *simulated_; }
-  const Model& controller_model() const { return *controller_; }
-  const Model& trajectory_model() const { return *original_; }
-  const Trajectory& trajectory() const { return *trajectory_; }
+  const TrackedMotion& motion() const { return *motion_; }
+  const std::shared_ptr<const TrackedMotion>& shared_motion() const { return motion_; }
+  const Model& simulated_model() const { return motion_->simulated_model(); }
+  const Model& controller_model() const { return motion_->controller_model(); }
+  const Model& trajectory_model() const { return motion_->trajectory_model(); }
+  const Trajectory& trajectory() const { return motion_->trajectory(); }
   BulletCharacter& character() { return *character_; }
   const TrackerStatus& status() const { return status_; }
   // The last tick's measurement, torques and Linear Compensation targets.
@@ -112,8 +132,6 @@ class Tracker {
 
  private:
   void pre_tick(double step_s);
-  bool sample_ok(int frame) const;
-  int nearest_valid_frame(int frame) const;
   void report(const std::string& what, const char* recovery);
   void hold_target(int frame);
   void limit_torques();
@@ -122,8 +140,7 @@ class Tracker {
   PreTickHub& hub_;
   int hub_handle_ = 0;
   TrackerOptions options_;
-  std::unique_ptr<Model> original_, simulated_, controller_;
-  std::unique_ptr<Trajectory> trajectory_;
+  std::shared_ptr<const TrackedMotion> motion_;
   std::unique_ptr<BulletCharacter> character_;
   std::unique_ptr<ControllerWorkspace> workspace_;
   State simulated_state_;
@@ -132,6 +149,7 @@ class Tracker {
   std::vector<double> tau_;
   std::vector<CompensationTarget> compensation_;
   int frame_ = 0;
+  int last_tracked_frame_ = -1;
   TrackerStatus status_;
   // The guard's hold target: the last valid desired pose, at rest.
   int last_valid_frame_ = -1, held_frame_ = -1;
