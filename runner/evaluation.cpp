@@ -1,12 +1,12 @@
 #include "evaluation.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <thread>
 
 namespace pdtrack::cli {
 
-Run simulate(const Clip& clip, size_t clip_index, ErrorMethod method, double scale, const EvaluationConfig& c) {
-  PhysicsWorld world(1.0 / clip.motion.rate_hz);
+TrackerOptions run_options(ErrorMethod method, double scale, const EvaluationConfig& c) {
   TrackerOptions options;
   options.error.method = method;
   options.error.beta = c.beta;
@@ -16,7 +16,14 @@ Run simulate(const Clip& clip, size_t clip_index, ErrorMethod method, double sca
   options.differences = c.differences;
   options.velocity = c.velocity;
   options.model_error_fraction = c.model_error_fraction;
-  Tracker tracker(world, clip.motion, options);
+  return options;
+}
+
+Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_index, ErrorMethod method,
+             const EvaluationConfig& c) {
+  const double scale = motion->options().scale;
+  PhysicsWorld world(1.0 / motion->rate_hz());
+  Tracker tracker(world, motion, run_options(method, scale, c));
   const Model& model = tracker.simulated_model();
   const auto bodies = static_cast<size_t>(model.body_count());
 
@@ -62,11 +69,22 @@ std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig
   for (double scale : c.scales)
     for (ErrorMethod m : c.methods)
       for (size_t k = 0; k < clips.size(); ++k) jobs.push_back({k, m, scale});
+  if (jobs.empty()) return {};
+  // One prepared motion (models, trajectory) per clip and scale, shared by
+  // the methods' runs; prepared here, where a bad clip's exception reaches
+  // the caller (a worker thread's would end the process).
+  std::vector<std::shared_ptr<const TrackedMotion>> prepared;
+  for (double scale : c.scales)
+    for (const Clip& clip : clips) prepared.push_back(prepare_motion(clip.motion, run_options(c.methods.front(), scale, c)));
+  auto motion_for = [&](const Job& job) -> const std::shared_ptr<const TrackedMotion>& {
+    const auto s = static_cast<size_t>(std::find(c.scales.begin(), c.scales.end(), job.scale) - c.scales.begin());
+    return prepared[s * clips.size() + job.clip];
+  };
   std::vector<Run> runs(jobs.size());
   std::atomic<size_t> next{0}, done{0};
   auto worker = [&] {
     for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
-      runs[j] = simulate(clips[jobs[j].clip], jobs[j].clip, jobs[j].method, jobs[j].scale, c);
+      runs[j] = simulate(motion_for(jobs[j]), jobs[j].clip, jobs[j].method, c);
       const size_t d = done.fetch_add(1) + 1;
       if (progress) progress(d, jobs.size());
     }

@@ -49,8 +49,15 @@ struct Run {
   std::vector<float> angular_deg, linear_cm;
 };
 
-// One clip, one method, one scale: simulate the whole clip from its first frame.
-Run simulate(const Clip& clip, size_t clip_index, ErrorMethod method, double scale, const EvaluationConfig& config);
+// The tracker options of one run of `config` (its gains, differences, model error, ...).
+TrackerOptions run_options(ErrorMethod method, double scale, const EvaluationConfig& config);
+
+// One clip, one method, one scale (the prepared motion's): simulate the
+// whole clip from its first frame. `motion` is prepared with
+// run_options(..., scale, config) and may be shared by the runs of the
+// other methods.
+Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_index, ErrorMethod method,
+             const EvaluationConfig& config);
 
 // All runs, in a fixed order (scale, method, clip), spread over config.threads
 // threads; results do not depend on the thread count. `progress` (optional)
