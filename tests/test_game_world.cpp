@@ -10,6 +10,12 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
 
@@ -45,6 +51,64 @@ TEST(GameWorld, SubSteppedWorldTracksLikeOneStepPerCall) {
   for (size_t i = 0; i < one.rotation.size(); ++i) worst = std::max(worst, angle_between_rad(one.rotation[i], two.rotation[i]));
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(glm::length(one.root_position_world_m - two.root_position_world_m), 1e-9);
+}
+
+// A game's force callback works whether it was added before or after the
+// tracker: the tracker resets its character's forces in the hub's
+// clear_forces phase, before any apply_forces callback.
+TEST(GameWorld, AGameForceAddedBeforeTheTrackerIsNotWipedOut) {
+  auto final_root = [](bool force_first, bool push) {
+    PhysicsWorld world;
+    std::unique_ptr<Tracker> tracker;
+    auto push_callback = [&](double) {
+      if (push && world.ticks() < 20) tracker->character().add_external_force(0, Vec3(300, 0, 0), Vec3(0.0));
+    };
+    if (force_first) world.pre_tick().add(push_callback);
+    tracker = std::make_unique<Tracker>(world, test::still_motion(1.0));
+    if (!force_first) world.pre_tick().add(push_callback);
+    for (int k = 0; k < 20; ++k) world.step();  // to the end of the push
+    State s;
+    tracker->character().read_state(s);
+    return s.root_position_world_m;
+  };
+  const Vec3 still = final_root(true, false);
+  const Vec3 before = final_root(true, true), after = final_root(false, true);
+  std::printf("root pushed 0.2 s by 300 N: %.4f m (force added before the tracker), %.4f m (after)\n",
+              before.x - still.x, after.x - still.x);
+  EXPECT_GT(before.x - still.x, 0.01);  // the push moved it
+  EXPECT_NEAR(before.x, after.x, 1e-12);   // and the same either way
+}
+
+TEST(PreTickHub, ClearPhaseRunsFirstAndCallbacksMayRemoveThemselves) {
+  PreTickHub hub;
+  std::vector<std::string> order;
+  int self = 0;
+  hub.add([&](double) { order.push_back("apply 1"); });
+  self = hub.add([&](double) {
+    order.push_back("apply 2 (removes itself, adds one)");
+    hub.remove(self);
+    hub.add([&](double) { order.push_back("added"); });
+  });
+  hub.add([&](double) { order.push_back("clear"); }, TickPhase::clear_forces);
+  hub.run(0.01);
+  EXPECT_EQ(order, (std::vector<std::string>{"clear", "apply 1", "apply 2 (removes itself, adds one)"}));
+  order.clear();
+  hub.run(0.01);
+  EXPECT_EQ(order, (std::vector<std::string>{"clear", "apply 1", "added"}));
+}
+
+TEST(PhysicsWorld, AdvanceCountsTheTicksItDrops) {
+  PhysicsWorld world(0.01);
+  EXPECT_EQ(world.advance(0.035), 3);
+  EXPECT_NEAR(world.interpolation_alpha(), 0.5, 1e-9);
+  EXPECT_EQ(world.dropped_ticks(), 0);
+  EXPECT_EQ(world.advance(1.0, 10), 10);  // a one-second hitch: 10 ticks run, the other 90 dropped
+  EXPECT_EQ(world.ticks(), 13);
+  EXPECT_EQ(world.dropped_ticks(), 90);
+  EXPECT_NEAR(world.interpolation_alpha(), 0.5, 1e-6);  // the phase survives
+  EXPECT_THROW(world.advance(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  EXPECT_THROW(world.advance(-0.01), std::invalid_argument);
+  EXPECT_EQ(world.ticks(), 13);
 }
 
 }  // namespace

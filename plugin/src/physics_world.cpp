@@ -1,5 +1,7 @@
 #include "pdtrack/physics_world.hpp"
 
+#include <cmath>
+
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
@@ -7,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace pdtrack {
 
@@ -35,6 +38,9 @@ void PhysicsWorld::step() {
 }
 
 int PhysicsWorld::advance(double elapsed_s, int max_ticks) {
+  if (!(std::isfinite(elapsed_s) && elapsed_s >= 0.0))
+    throw std::invalid_argument("PhysicsWorld::advance: elapsed_s must be finite and >= 0, got " +
+                                std::to_string(elapsed_s));
   remainder_s_ += elapsed_s;
   int n = 0;
   while (remainder_s_ >= tick_s_ && n < max_ticks) {
@@ -42,7 +48,12 @@ int PhysicsWorld::advance(double elapsed_s, int max_ticks) {
     remainder_s_ -= tick_s_;
     ++n;
   }
-  if (n == max_ticks && remainder_s_ >= tick_s_) remainder_s_ = 0.0;  // fell behind: drop the backlog
+  if (n == max_ticks && remainder_s_ >= tick_s_) {  // fell behind: drop the backlog, keep the phase
+    const double whole = std::floor(remainder_s_ / tick_s_);
+    dropped_ticks_ += static_cast<long long>(whole);
+    remainder_s_ -= whole * tick_s_;
+    if (!(remainder_s_ >= 0.0 && remainder_s_ < tick_s_)) remainder_s_ = 0.0;  // round-off
+  }
   return n;
 }
 

@@ -2,7 +2,7 @@
 
 #include <BulletDynamics/Dynamics/btDynamicsWorld.h>
 
-#include <algorithm>
+#include <vector>
 
 namespace pdtrack {
 namespace {
@@ -13,20 +13,38 @@ void dispatch(btDynamicsWorld* world, btScalar step_s) {
 
 }  // namespace
 
-int PreTickHub::add(Callback callback) {
-  entries_.push_back({next_handle_, std::move(callback)});
+int PreTickHub::add(Callback callback, TickPhase phase) {
+  entries_.push_back(std::make_unique<Entry>(Entry{next_handle_, phase, std::move(callback)}));
   return next_handle_++;
 }
 
 void PreTickHub::remove(int handle) {
-  entries_.erase(std::remove_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.handle == handle; }),
-                 entries_.end());
+  if (running_) {
+    for (auto& e : entries_)
+      if (e->handle == handle) e->removed = true;
+    return;
+  }
+  std::erase_if(entries_, [&](const auto& e) { return e->handle == handle; });
 }
 
 void PreTickHub::install_on(btDynamicsWorld& world) { world.setInternalTickCallback(dispatch, this, true); }
 
 void PreTickHub::run(double step_s) {
-  for (auto& e : entries_) e.callback(step_s);
+  struct Running {  // also when a callback throws
+    PreTickHub& hub;
+    explicit Running(PreTickHub& h) : hub(h) { hub.running_ = true; }
+    ~Running() {
+      hub.running_ = false;
+      std::erase_if(hub.entries_, [](const auto& e) { return e->removed; });
+    }
+  } running(*this);
+  // By index, up to the entries there were when the tick began.
+  const size_t count = entries_.size();
+  for (TickPhase phase : {TickPhase::clear_forces, TickPhase::apply_forces})
+    for (size_t k = 0; k < count; ++k) {
+      Entry& e = *entries_[k];
+      if (e.phase == phase && !e.removed) e.callback(step_s);
+    }
 }
 
 }  // namespace pdtrack

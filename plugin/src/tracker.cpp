@@ -90,10 +90,14 @@ Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s
   zero_velocities_.assign(static_cast<size_t>(motion_->trajectory_model().body_count()), BodyVelocity{});
   character_->add_to(world_);
   restart(0);
+  // Two callbacks: the forces are reset to gravity before any callback adds
+  // to them (pre_tick_hub.hpp), then the torques are applied.
+  clear_handle_ = hub_.add([this](double) { character_->begin_tick(); }, TickPhase::clear_forces);
   hub_handle_ = hub_.add([this](double step_s) { pre_tick(step_s); });
 }
 
 Tracker::~Tracker() {
+  hub_.remove(clear_handle_);
   hub_.remove(hub_handle_);
   character_->remove_from(world_);
 }
@@ -306,7 +310,6 @@ void Tracker::pre_tick(double step_s) {
     }
   }
 
-  character_->begin_tick();
   if (!bad.empty()) {
     // Never feed a non-finite value to Bullet: put the character back on the
     // (valid) desired motion and apply no torque this tick (gravity only).

@@ -38,11 +38,13 @@ void Simulation::build(int frame) {
   options.error.reference = settings_.reference;
   options.gains = pdtrack::Gains::critically_damped(settings_.kp);
   options.scale = settings_.scale;
-  options.loop = true;  // a demo plays on; after_tracker_pre_tick relies on the frame always advancing
+  options.loop = true;  // a demo plays on
   tracker_ = std::make_unique<pdtrack::Tracker>(*world_, motion_, options);
   tracker_->restart(frame);
-  // Registered after the tracker's (the hub runs callbacks in order): the
-  // tracker's begin_tick() clears all forces, so a push added before it would be lost.
+  // Registered after the tracker's (the hub runs callbacks in order): it
+  // reads the measurement the tracker made this tick. (Its push would
+  // survive either order: the tracker clears forces in the hub's
+  // clear_forces phase.)
   callback_handle_ = world_->pre_tick().add([this](double step_s) { after_tracker_pre_tick(step_s); });
   push_.reset();
   errors_.reset();
@@ -137,11 +139,11 @@ void Simulation::single_tick() {
 }
 
 void Simulation::after_tracker_pre_tick(double) {
-  // The tracker has measured the state at the start of this tick and moved
-  // its frame on by one (it loops, so always): that state tracked frame() - 1.
+  // The tracker has measured the state at the start of this tick, against
+  // the desired frame it tracked.
   const pdtrack::Measurement& measured = tracker_->last_measurement();
   start_of_tick_poses_ = measured.poses;
-  const int tracked = std::max(0, tracker_->frame() - 1);
+  const int tracked = std::max(0, tracker_->last_tracked_frame());
   errors_.add_tick(tracker_->simulated_model(), measured.poses, tracker_->trajectory().sample(tracked).poses);
 
   if (push_) {

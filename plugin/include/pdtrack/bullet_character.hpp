@@ -43,10 +43,11 @@ class BulletCharacter {
   void read_poses(std::span<BodyPose> poses) const;
 
   // Starts a tick's forces from a clean slate: clears every force and torque
-  // on the multibody and adds gravity (the model's). Call it first in the
-  // pre-tick callback: a world that takes several internal steps per
-  // stepSimulation() call keeps forces between them, and this makes each
-  // step's forces exactly gravity plus what is added after it.
+  // on the multibody and adds gravity (the model's). Call it from a
+  // TickPhase::clear_forces callback, before anything adds forces (a
+  // Tracker does this for its character): a world that takes several
+  // internal steps per stepSimulation() call keeps forces between them, and
+  // this makes each step's forces exactly gravity plus what is added after it.
   void begin_tick();
 
   // Adds generalised forces for the next step (layout in state.hpp): joint

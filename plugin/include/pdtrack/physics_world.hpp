@@ -28,8 +28,11 @@ class PhysicsWorld {
   // Exactly one fixed step: the pre-tick callbacks, then Bullet's step.
   void step();
   // Runs as many fixed steps as `elapsed_s` (plus the carried remainder)
-  // holds, at most `max_ticks`; returns how many ran.
+  // holds, at most `max_ticks`; returns how many ran. A game that falls
+  // further behind than that (a hitch, a breakpoint) loses the rest of the
+  // backlog rather than spiralling: dropped_ticks() counts those ticks.
   int advance(double elapsed_s, int max_ticks = 10);
+  long long dropped_ticks() const { return dropped_ticks_; }
   // The fraction of a tick carried over, in [0, 1): for interpolated rendering.
   double interpolation_alpha() const { return remainder_s_ / tick_s_; }
 
@@ -41,6 +44,7 @@ class PhysicsWorld {
   double tick_s_;
   double remainder_s_ = 0.0;
   long long ticks_ = 0;
+  long long dropped_ticks_ = 0;
 };
 
 }  // namespace pdtrack

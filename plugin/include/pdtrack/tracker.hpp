@@ -138,7 +138,7 @@ class Tracker {
 
   btMultiBodyDynamicsWorld& world_;
   PreTickHub& hub_;
-  int hub_handle_ = 0;
+  int clear_handle_ = 0, hub_handle_ = 0;
   TrackerOptions options_;
   std::shared_ptr<const TrackedMotion> motion_;
   std::unique_ptr<BulletCharacter> character_;
