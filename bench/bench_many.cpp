@@ -69,12 +69,13 @@ void run_many(benchmark::State& st, bool share) {
   const Clips& c = clips();
   PhysicsWorld world(0.01);
   // The trackers' share of a tick, from steady-clock stamps around them: the
-  // hub runs its callbacks in the order added, so one goes in before the
-  // trackers and one after.
+  // hub runs its clear_forces callbacks, then its apply_forces ones, each in
+  // the order added; so the first stamp is the first clear_forces callback
+  // and the last is the last apply_forces one.
   using clock = std::chrono::steady_clock;
   clock::time_point trackers_begin;
   clock::duration in_trackers{};
-  world.pre_tick().add([&](double) { trackers_begin = clock::now(); });
+  world.pre_tick().add([&](double) { trackers_begin = clock::now(); }, TickPhase::clear_forces);
   const TrackerOptions options = Clips::options();
   std::vector<std::unique_ptr<Tracker>> trackers;
   trackers.reserve(static_cast<size_t>(n));

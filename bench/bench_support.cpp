@@ -43,10 +43,6 @@ std::vector<DynamicsInput> realistic_inputs(const Model& model, int count, std::
   return inputs;
 }
 
-std::filesystem::path default_motion_file() {
-  return std::filesystem::path(PDTRACK_SOURCE_DIR) / "data" / "motions" / "default_punch_kick.json";
-}
-
 std::vector<std::filesystem::path> cmu_clips() {
   std::vector<std::filesystem::path> clips;
   // $PDTRACK_SHARED_DIR overrides the ../shared beside the source tree.

@@ -30,8 +30,7 @@ std::vector<DynamicsInput> realistic_inputs(const Model& model, int count, std::
 // (256 x ~1 KiB) to stay in L2 like one character's data in a game tick.
 inline constexpr int pool_size = 256;
 
-// The project's own motion (data/motions/default_punch_kick.json), always present.
-std::filesystem::path default_motion_file();
+// The project's own motion is the library's default_motion_file() (motion.hpp).
 // The CMU clips in ../shared/mocap/cmu/ (or $PDTRACK_SHARED_DIR/mocap/cmu/),
 // sorted; empty when there are none.
 std::vector<std::filesystem::path> cmu_clips();

@@ -1,5 +1,7 @@
 #include "error_maps.hpp"
 
+#include <fstream>
+
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
@@ -22,6 +24,14 @@ std::string run_file_stem(const Clip& clip, const Run& run) {
 void check_writable(const std::filesystem::path& file, bool force) {
   if (!force && std::filesystem::exists(file))
     throw std::runtime_error(file.string() + ": exists; not overwritten (pass --force to replace it)");
+}
+
+void write_text_file(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream f(file, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error(file.string() + ": cannot open for writing");
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error(file.string() + ": write failed");
 }
 
 void write_error_csv(const std::filesystem::path& file, const Model& model, const Run& run, double step_s, bool force) {

@@ -79,9 +79,7 @@ int run(const Options& o) {
               steps / wall_s, c.threads, diverged);
 
   if (!o.json_file.empty()) {
-    std::ofstream f(o.json_file);
-    f << evaluation_json(clips, aggs, c, wall_s, steps).dump(2) << "\n";
-    if (!f) throw std::runtime_error(o.json_file + ": write failed");
+    write_text_file(o.json_file, evaluation_json(clips, aggs, c, wall_s, steps).dump(2) + "\n");
   }
   for (const auto& [dir, exr] : {std::pair{o.csv_dir, false}, std::pair{o.exr_dir, true}}) {
     if (dir.empty()) continue;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "error_maps.hpp"
 #include "pdtrack/tracker.hpp"
 #include "pdtrack/tracking_metrics.hpp"
 
@@ -46,6 +47,7 @@ struct Options {
   double tail_s = 1.0;  // the clip's last frame held still this long after its end, for recoveries
   double soak_minutes = 0.0;
   std::string json_file, markdown_file;
+  bool force = false;
   int threads = 0;
 };
 
@@ -379,12 +381,6 @@ std::string markdown(const std::vector<Row>& rows, const Options& o) {
   return out;
 }
 
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot write");
-  f << text;
-}
-
 int run_violent(const Options& o) {
   std::vector<ErrorMethod> methods;
   for (const auto& m : split(o.methods)) methods.push_back(parse_error_method(m));
@@ -453,8 +449,8 @@ int run_violent(const Options& o) {
   j["simulated_ticks"] = ticks.load();
   j["timing"] = {{"wall_s", wall}, {"threads", n}};
   const std::string md = markdown(rows, o);
-  if (!o.json_file.empty()) write_file(o.json_file, j.dump(1) + "\n");
-  if (!o.markdown_file.empty()) write_file(o.markdown_file, md);
+  if (!o.json_file.empty()) write_text_file(o.json_file, j.dump(1) + "\n");
+  if (!o.markdown_file.empty()) write_text_file(o.markdown_file, md);
   std::fputs(md.c_str(), stdout);
   std::printf("\n%zu clips x %zu methods x 3 disturbances, %lld ticks in %.1f s on %d threads; non-finite values: %lld; "
               "pushes not recovered: %d\n",
@@ -567,7 +563,7 @@ int run_soak(const Options& o) {
   j["timing"] = {{"wall_s", wall}};
   std::printf("\n%lld simulated minutes in %.1f s; before the first tick: RSS %ld kB, heap %lld B; non-finite values: %lld\n",
               minutes, wall, rss0, heap0, nonfinite);
-  if (!o.json_file.empty()) write_file(o.json_file, j.dump(1) + "\n");
+  if (!o.json_file.empty()) write_text_file(o.json_file, j.dump(1) + "\n");
   return nonfinite == 0 ? 0 : 1;
 }
 
@@ -593,8 +589,13 @@ Action add_stress_command(CLI::App& app) {
   sub->add_option("--soak", o->soak_minutes, "Soak: loop the one clip for this many simulated minutes");
   sub->add_option("--json", o->json_file, "Write the results as JSON");
   sub->add_option("--markdown", o->markdown_file, "Write the table as Markdown");
+  sub->add_flag("--force", o->force, "Overwrite existing output files");
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  return [o] { return o->soak_minutes > 0 ? run_soak(*o) : run_violent(*o); };
+  return [o] {
+    if (!o->json_file.empty()) check_writable(o->json_file, o->force);
+    if (!o->markdown_file.empty()) check_writable(o->markdown_file, o->force);
+    return o->soak_minutes > 0 ? run_soak(*o) : run_violent(*o);
+  };
 }
 
 }  // namespace pdtrack::cli

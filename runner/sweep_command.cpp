@@ -101,11 +101,12 @@ int run(const Options& o) {
   if (!o.json_file.empty()) {
     nlohmann::json clips_json = nlohmann::json::array();
     for (const Clip& clip : clips) clips_json.push_back(clip.motion.info.source_file.string());
-    std::ofstream(o.json_file) << nlohmann::json{{"param", o.param}, {"config", config_json(base)}, {"clips", clips_json},
-                                                 {"points", points}}.dump(2)
-                               << "\n";
+    write_text_file(o.json_file, nlohmann::json{{"param", o.param}, {"config", config_json(base)}, {"clips", clips_json},
+                                                {"points", points}}
+                                         .dump(2) +
+                                     "\n");
   }
-  if (!o.csv_file.empty()) std::ofstream(o.csv_file) << csv;
+  if (!o.csv_file.empty()) write_text_file(o.csv_file, csv);
   return 0;
 }
 

@@ -171,6 +171,36 @@ TEST(Runner, SweepOverBetaAtZeroGivesWorldExactly) {
   EXPECT_EQ(header, "param,value,method,block,n,mean_angular_deg,mean_linear_cm,max_angular_deg,max_linear_cm");
 }
 
+// Output files: an existing one is kept unless --force, and one that cannot
+// be written is a clear error with a non-zero exit, for every command.
+TEST(Runner, OutputFilesAreNeverOverwrittenSilentlyNorLostSilently) {
+  const fs::path dir = scratch("outputs");
+  const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
+  const std::string trim = " --start 0 --end 0.3";
+  const fs::path kept = dir / "kept.json";
+  std::ofstream(kept) << "the user's\n";
+  for (const std::string& command :
+       {"sweep " + motion + trim + " --param kp --values 200 --methods world --json ",
+        "stress " + motion + " --max-seconds 0.3 --methods world --json "}) {
+    Result r = run(command + kept.string());
+    EXPECT_NE(r.status, 0) << command;
+    EXPECT_NE(r.out.find("kept.json: exists; not overwritten (pass --force to replace it)"), std::string::npos)
+        << r.out;
+    std::ifstream in(kept);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "the user's");
+    // A path that cannot be opened: its folder is a file.
+    r = run(command + (kept / "x.json").string());
+    EXPECT_NE(r.status, 0) << command;
+    EXPECT_NE(r.out.find("x.json: cannot open for writing"), std::string::npos) << r.out;
+  }
+  const Result forced = run("sweep " + motion + trim + " --param kp --values 200 --methods world --force --json " +
+                            kept.string());
+  ASSERT_EQ(forced.status, 0) << forced.out;
+  EXPECT_EQ(read_json(kept)["param"], "kp");
+}
+
 TEST(Runner, MalformedMotionFailsClearlyAndNothingPartialIsReported) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = scratch("bad");

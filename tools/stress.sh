@@ -12,4 +12,4 @@ shared="${PDTRACK_SHARED_DIR:-$root/../shared}"
 "$root/tools/build.sh" >/dev/null
 mkdir -p "$root/out"
 "$build/bin/pdtrack" stress "$shared/mocap/cmu" "$shared/mocap/deepmimic" \
-  --json "$root/out/stress.json" --markdown "$root/out/stress.md" "$@"
+  --json "$root/out/stress.json" --markdown "$root/out/stress.md" --force "$@"
