@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <cstdio>
+#include <limits>
 #include <random>
 
 #include "pdtrack/rotation.hpp"
@@ -52,6 +54,18 @@ TEST(Rotation, LogDoesNotSeeTheNorm) {
   EXPECT_EQ(rotation_vector(Quat(0, 0, 0, 0)), Vec3(0.0));  // no NaN from the zero quaternion
 }
 
+// A NaN anywhere comes out as NaN, never as a plausible rotation: the
+// divergence guard and the trajectory's frame checks rely on it.
+TEST(Rotation, LogPropagatesNaN) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Quat& q : {Quat(nan, 0, 0, 0), Quat(1, nan, 0, 0), Quat(0.9, 0.1, nan, 0), Quat(0, 0, 0, nan),
+                        Quat(nan, 0.5, 0.5, 0.5)}) {
+    const Vec3 r = rotation_vector(q);
+    EXPECT_TRUE(std::isnan(r.x) || std::isnan(r.y) || std::isnan(r.z))
+        << "(" << q.w << ", " << q.x << ", " << q.y << ", " << q.z << ") gave (" << r.x << ", " << r.y << ", " << r.z << ")";
+  }
+}
+
 TEST(Rotation, HalfWayQuaternionIsAPositiveMultipleOfTheRotation) {
   std::mt19937_64 rng(19);
   double worst = 0;
@@ -63,6 +77,28 @@ TEST(Rotation, HalfWayQuaternionIsAPositiveMultipleOfTheRotation) {
     worst = std::max(worst, glm::length(glm::normalize(h) - unit));
   }
   EXPECT_LT(worst, 1e-15);
+}
+
+// The log map against a long double reference, over angles from 1e-10 rad
+// to nearly pi: the series below 11.4 degrees and atan2 above it must both
+// be accurate to about two units in the last place.
+TEST(Rotation, LogIsAccurateToAFewUlpsOnBothBranches) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> log_angle(-10.0, std::log10(3.1));
+  double worst_series = 0, worst_atan2 = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Quat q = quat_from_rotation_vector(random_unit(rng) * std::pow(10.0, log_angle(rng)));
+    const long double s = std::sqrt(static_cast<long double>(q.x) * q.x + static_cast<long double>(q.y) * q.y +
+                                    static_cast<long double>(q.z) * q.z);
+    const long double scale = 2.0L * std::atan2(s, static_cast<long double>(q.w)) / s;
+    const Vec3 r = rotation_vector(q);
+    const long double ex = r.x - q.x * scale, ey = r.y - q.y * scale, ez = r.z - q.z * scale;
+    const double error = static_cast<double>(std::sqrt(ex * ex + ey * ey + ez * ez) / (s * scale));
+    (s <= 0.1L * q.w ? worst_series : worst_atan2) = std::max(s <= 0.1L * q.w ? worst_series : worst_atan2, error);
+  }
+  std::printf("log map, worst relative error: series %.2e, atan2 %.2e\n", worst_series, worst_atan2);
+  EXPECT_LT(worst_series, 5e-16);  // ~2 ulp; a series cut one term short fails here
+  EXPECT_LT(worst_atan2, 5e-16);
 }
 
 TEST(Rotation, LogPicksTheShortWayRound) {

@@ -6,19 +6,33 @@
 namespace pdtrack {
 
 Vec3 rotation_vector(const Quat& q_in) {
-  const Quat q = canonical(q_in);
+  const Quat q = canonical(q_in);  // w >= 0: the short way round
   const Vec3 v(q.x, q.y, q.z);
-  const double s2 = glm::dot(v, v);
-  const double n2 = s2 + q.w * q.w;  // |q|^2: 1 for a unit quaternion
-  if (s2 <= 1e-24 * n2) {
-    // Small angle: log(q / |q|) ~ 2 v / |q| (first order; exact to O(s^3)).
-    return n2 > 0.0 ? v * (2.0 / std::sqrt(n2)) : Vec3(0.0);
+  const double s2 = glm::dot(v, v);  // sin^2(angle/2) |q|^2
+  const double w = q.w;              // cos(angle/2) |q|
+  if (s2 <= 0.01 * w * w && w > 0.0) {
+    // Angles up to 2 atan(0.1) = 11.4 degrees, the common case (a tracking
+    // error, one tick's rotation): log(q) = v 2 atan(t) / (t w), t = s / w,
+    // and atan(t) / t = sum_k (-1)^k x^k / (2k + 1) with x = t^2 <= 0.01
+    // reaches double precision at k = 8 (the first term left out,
+    // x^9 / 19, is below 6e-20). No atan2: a division and nine terms,
+    // summed in Estrin's order to keep the dependency chain short. Neither
+    // sees |q|: t and v / w are ratios.
+    const double inv_w = 1.0 / w;
+    const double x = s2 * inv_w * inv_w;
+    const double x2 = x * x, x4 = x2 * x2;
+    const double p01 = 1.0 - x * (1.0 / 3.0), p23 = 1.0 / 5.0 - x * (1.0 / 7.0);
+    const double p45 = 1.0 / 9.0 - x * (1.0 / 11.0), p67 = 1.0 / 13.0 - x * (1.0 / 15.0);
+    const double atan_t_over_t = (p01 + x2 * p23) + x4 * ((p45 + x2 * p67) + x4 * (1.0 / 17.0));
+    return v * (2.0 * atan_t_over_t * inv_w);
   }
-  // atan2 is accurate over the whole range, unlike acos(w) near w = 1, and
-  // it does not see |q|: atan2(|q| s, |q| w) = atan2(s, w).
+  // The zero quaternion names no rotation. (Tested as == so that a NaN
+  // anywhere goes on to atan2 and comes out NaN: the guard must see it.)
+  if (s2 == 0.0 && w == 0.0) return Vec3(0.0);
+  // Larger angles: atan2 is accurate over the whole range, unlike acos(w)
+  // near w = 1, and it does not see |q| either: atan2(|q| s, |q| w) = atan2(s, w).
   const double s = std::sqrt(s2);
-  const double angle = 2.0 * std::atan2(s, q.w);
-  return v * (angle / s);
+  return v * (2.0 * std::atan2(s, w) / s);
 }
 
 Quat quat_from_rotation_vector(const Vec3& r) {
