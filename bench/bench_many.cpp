@@ -130,10 +130,38 @@ void BM_ManyBulletCharacters(benchmark::State& st) {
   for (auto& c : characters) c->remove_from(world.bullet());
 }
 
+// The same N trackers (shared motions) spread over worlds of `per_world`
+// characters, stepped one after the other: characters that cannot touch
+// need not share a world, and a small world's multibodies stay in the
+// caches through all of Bullet's passes over them.
+void BM_ManyCharactersInSmallWorlds(benchmark::State& st) {
+  const auto n = static_cast<int>(st.range(0));
+  const auto per_world = static_cast<int>(st.range(1));
+  const Clips& c = clips();
+  const TrackerOptions options = Clips::options();
+  std::vector<std::unique_ptr<PhysicsWorld>> worlds;
+  std::vector<std::unique_ptr<Tracker>> trackers;
+  for (int k = 0; k < n; ++k) {
+    if (k % per_world == 0) worlds.push_back(std::make_unique<PhysicsWorld>(0.01));
+    const size_t clip = static_cast<size_t>(k) % c.motions.size();
+    trackers.push_back(std::make_unique<Tracker>(*worlds.back(), c.prepared[clip], options));
+    trackers.back()->restart((k * 37) % static_cast<int>(c.motions[clip].frames.size()));
+  }
+  const double cpu0 = cpu_now_s();
+  for (auto _ : st)
+    for (auto& w : worlds) w->step();
+  report(st, n, 0.01, (cpu_now_s() - cpu0) / static_cast<double>(st.iterations()));
+  long divergences = 0;
+  for (const auto& t : trackers) divergences += t->status().divergence_events;
+  st.counters["divergences"] = static_cast<double>(divergences);
+  trackers.clear();  // before their worlds
+}
+
 void BM_ManyCharacters(benchmark::State& st) { run_many(st, true); }
 void BM_ManyCharactersOwnMotion(benchmark::State& st) { run_many(st, false); }
 BENCHMARK(BM_ManyCharacters)->Arg(1)->Arg(10)->Arg(100)->Arg(500)->Arg(1000)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ManyCharactersOwnMotion)->Arg(100)->Arg(1000)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ManyCharactersInSmallWorlds)->Args({1000, 50})->ArgNames({"n", "per_world"})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ManyBulletCharacters)->Arg(10)->Arg(100)->Arg(1000)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
