@@ -440,24 +440,42 @@ std::string format_bvh(const BvhDocument& doc) {
     ++expected_next;
     const BvhJoint& joint = doc.joints[static_cast<size_t>(j)];
     const std::string ind(static_cast<size_t>(depth), '\t');
-    out += ind + (j == 0 ? "ROOT " : "JOINT ") + joint.name + "\n" + ind + "{\n" + ind + "\tOFFSET";
+    // Appended piece by piece (no temporaries): g++ 12 warned (-Wrestrict,
+    // a false positive) on the chains of string + string.
+    auto line = [&](std::string_view text) {
+      out += ind;
+      out += text;
+    };
+    line(j == 0 ? "ROOT " : "JOINT ");
+    out += joint.name;
+    out += '\n';
+    line("{\n");
+    line("\tOFFSET");
     for (int k = 0; k < 3; ++k) {
       out += ' ';
       append_number(out, joint.offset[k]);
     }
-    out += "\n" + ind + "\tCHANNELS " + std::to_string(joint.channels.size());
-    for (BvhChannel c : joint.channels) out += " " + std::string(to_string(c));
-    out += "\n";
+    out += '\n';
+    line("\tCHANNELS ");
+    out += std::to_string(joint.channels.size());
+    for (BvhChannel c : joint.channels) {
+      out += ' ';
+      out += to_string(c);
+    }
+    out += '\n';
     for (int c : children[static_cast<size_t>(j)]) self(self, c, depth + 1);
     for (const Vec3& site : joint.end_sites) {
-      out += ind + "\tEnd Site\n" + ind + "\t{\n" + ind + "\t\tOFFSET";
+      line("\tEnd Site\n");
+      line("\t{\n");
+      line("\t\tOFFSET");
       for (int k = 0; k < 3; ++k) {
         out += ' ';
         append_number(out, site[k]);
       }
-      out += "\n" + ind + "\t}\n";
+      out += '\n';
+      line("\t}\n");
     }
-    out += ind + "}\n";
+    line("}\n");
   };
   write(write, 0, 0);
   out += "MOTION\nFrames: " + std::to_string(doc.frame_count) + "\nFrame Time: ";
