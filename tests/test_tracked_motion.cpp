@@ -73,7 +73,14 @@ TEST(TrackedMotion, OptionsThatDisagreeWithTheSharedMotionAreRefused) {
   }
   other = built;
   other.differences = Differences::aligned;
-  EXPECT_THROW(Tracker(world, prepared, other), std::invalid_argument);
+  try {
+    Tracker tracker(world, prepared, other);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("options.differences (aligned) differs from the shared TrackedMotion's (paper)"),
+              std::string::npos)
+        << e.what();
+  }
   other = built;
   other.model_error_fraction = 0.1;
   EXPECT_THROW(Tracker(world, prepared, other), std::invalid_argument);

@@ -57,19 +57,22 @@ Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s
     : world_(world), hub_(hub), options_(std::move(options)), motion_(std::move(motion)) {
   if (!motion_) throw std::invalid_argument("tracker: no motion (a null TrackedMotion)");
   const TrackedMotionOptions& built = motion_->options();
-  auto mismatch = [](const char* field, double asked, double built_with) {
-    return std::invalid_argument("tracker: options." + std::string(field) + " (" + std::to_string(asked) +
-                                 ") differs from the shared TrackedMotion's (" + std::to_string(built_with) +
+  auto mismatch = [](const char* field, const std::string& asked, const std::string& built_with) {
+    return std::invalid_argument("tracker: options." + std::string(field) + " (" + asked +
+                                 ") differs from the shared TrackedMotion's (" + built_with +
                                  "): prepare the motion with the same options");
   };
-  if (options_.scale != built.scale) throw mismatch("scale", options_.scale, built.scale);
+  auto name = [](Differences d) { return std::string(d == Differences::paper ? "paper" : "aligned"); };
+  if (options_.scale != built.scale)
+    throw mismatch("scale", std::to_string(options_.scale), std::to_string(built.scale));
   if (options_.differences != built.differences)
-    throw mismatch("differences", static_cast<double>(options_.differences), static_cast<double>(built.differences));
+    throw mismatch("differences", name(options_.differences), name(built.differences));
   if (options_.model_error_fraction != built.model_error_fraction)
-    throw mismatch("model_error_fraction", options_.model_error_fraction, built.model_error_fraction);
+    throw mismatch("model_error_fraction", std::to_string(options_.model_error_fraction),
+                   std::to_string(built.model_error_fraction));
   if (built.model_error_fraction > 0 && options_.model_error_seed != built.model_error_seed)
-    throw mismatch("model_error_seed", static_cast<double>(options_.model_error_seed),
-                   static_cast<double>(built.model_error_seed));
+    throw mismatch("model_error_seed", std::to_string(options_.model_error_seed),
+                   std::to_string(built.model_error_seed));
   if (std::abs(motion_->rate_hz() * tick_s - 1.0) > 1e-9)
     throw std::invalid_argument("tracker: the motion's rate (" + std::to_string(motion_->rate_hz()) +
                                 " Hz) differs from the physics tick (" + std::to_string(1.0 / tick_s) + " Hz)");
