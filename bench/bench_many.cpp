@@ -55,10 +55,11 @@ double cpu_now_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// The counters of a many-character run from CPU time per world tick:
-// seconds per simulated second, CPU per character and tick, and characters
-// that one core runs in real time.
-void report(benchmark::State& st, int n, double tick_s, double cpu_per_tick_s) {
+// The counters of a many-character run: wall seconds per simulated second,
+// and from CPU time per world tick, CPU seconds per simulated second, CPU
+// per character and tick, and characters that one core runs in real time.
+void report(benchmark::State& st, int n, double tick_s, double cpu_per_tick_s, double wall_per_tick_s) {
+  st.counters["wall_s_per_sim_s"] = wall_per_tick_s / tick_s;
   st.counters["cpu_s_per_sim_s"] = cpu_per_tick_s / tick_s;
   st.counters["us_per_char"] = 1e6 * cpu_per_tick_s / n;
   st.counters["realtime_chars"] = n * tick_s / cpu_per_tick_s;
@@ -93,12 +94,14 @@ void run_many(benchmark::State& st, bool share) {
   const clock::time_point wall0 = clock::now();
   for (auto _ : st) world.step();
   const double cpu_per_tick_s = (cpu_now_s() - cpu0) / static_cast<double>(st.iterations());
-  const double tracker_share = std::chrono::duration<double>(in_trackers) / (clock::now() - wall0);
+  const auto wall = clock::now() - wall0;
+  const double tracker_share = std::chrono::duration<double>(in_trackers) / wall;
+  const double wall_per_tick_s = std::chrono::duration<double>(wall).count() / static_cast<double>(st.iterations());
 
   long divergences = 0;
   for (const auto& t : trackers) divergences += t->status().divergence_events;
   st.SetLabel(c.cmu ? "CMU clips" : "default motion");
-  report(st, n, world.tick_s(), cpu_per_tick_s);
+  report(st, n, world.tick_s(), cpu_per_tick_s, wall_per_tick_s);
   // Of us_per_char: the trackers (read, measure, control, apply) and the rest (Bullet's step).
   st.counters["trackers_us"] = tracker_share * 1e6 * cpu_per_tick_s / n;
   st.counters["bullet_us"] = (1.0 - tracker_share) * 1e6 * cpu_per_tick_s / n;
@@ -125,8 +128,11 @@ void BM_ManyBulletCharacters(benchmark::State& st) {
     for (auto& c : characters) c->begin_tick();
   });
   const double cpu0 = cpu_now_s();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : st) world.step();
-  report(st, n, world.tick_s(), (cpu_now_s() - cpu0) / static_cast<double>(st.iterations()));
+  const double iterations = static_cast<double>(st.iterations());
+  report(st, n, world.tick_s(), (cpu_now_s() - cpu0) / iterations,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() / iterations);
   for (auto& c : characters) c->remove_from(world.bullet());
 }
 
@@ -148,9 +154,12 @@ void BM_ManyCharactersInSmallWorlds(benchmark::State& st) {
     trackers.back()->restart((k * 37) % static_cast<int>(c.motions[clip].frames.size()));
   }
   const double cpu0 = cpu_now_s();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : st)
     for (auto& w : worlds) w->step();
-  report(st, n, 0.01, (cpu_now_s() - cpu0) / static_cast<double>(st.iterations()));
+  const double iterations = static_cast<double>(st.iterations());
+  report(st, n, 0.01, (cpu_now_s() - cpu0) / iterations,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() / iterations);
   long divergences = 0;
   for (const auto& t : trackers) divergences += t->status().divergence_events;
   st.counters["divergences"] = static_cast<double>(divergences);
