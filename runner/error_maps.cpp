@@ -1,7 +1,5 @@
 #include "error_maps.hpp"
 
-#include <fstream>
-
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
@@ -13,25 +11,14 @@
 #include <memory>
 #include <stdexcept>
 
+#include "output_files.hpp"
+
 namespace pdtrack::cli {
 
 std::string run_file_stem(const Clip& clip, const Run& run) {
   char scale[32];
   std::snprintf(scale, sizeof scale, "%.3g", run.scale);
   return std::filesystem::path(clip.name).stem().string() + "_" + std::string(to_string(run.method)) + "_scale" + scale;
-}
-
-void check_writable(const std::filesystem::path& file, bool force) {
-  if (!force && std::filesystem::exists(file))
-    throw std::runtime_error(file.string() + ": exists; not overwritten (pass --force to replace it)");
-}
-
-void write_text_file(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream f(file, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error(file.string() + ": cannot open for writing");
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error(file.string() + ": write failed");
 }
 
 void write_error_csv(const std::filesystem::path& file, const Model& model, const Run& run, double step_s, bool force) {

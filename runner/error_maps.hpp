@@ -15,12 +15,4 @@ std::string run_file_stem(const Clip& clip, const Run& run);
 void write_error_csv(const std::filesystem::path& file, const Model& model, const Run& run, double step_s, bool force);
 void write_error_exr(const std::filesystem::path& file, const Model& model, const Run& run, bool force);
 
-// Throws unless `file` may be written: it does not exist, or `force`.
-// Commands call it before their long runs, so that a refusal costs nothing.
-void check_writable(const std::filesystem::path& file, bool force);
-
-// Writes `text` to `file` (replacing it), or throws std::runtime_error
-// naming the file when it cannot be opened or written (a full disk, ...).
-void write_text_file(const std::filesystem::path& file, const std::string& text);
-
 }  // namespace pdtrack::cli

@@ -1,7 +1,6 @@
 // `pdtrack eval`: the paper's evaluation, Tables 1-4 (docs/runner.md).
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <thread>
 
@@ -9,6 +8,7 @@
 #include "error_maps.hpp"
 #include "evaluation.hpp"
 #include "motion_inputs.hpp"
+#include "output_files.hpp"
 #include "progress.hpp"
 #include "report.hpp"
 

@@ -2,12 +2,12 @@
 // write the retargeted 100 Hz body transforms (docs/motion.md).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.hpp"
+#include "output_files.hpp"
 #include "pdtrack/motion.hpp"
 #include "pdtrack/motion_export.hpp"
 
@@ -134,11 +134,7 @@ int run_export(const Options& o) {
     throw std::runtime_error(o.out + ": the file exists; pass --force to overwrite it");
   const RetargetedMotion m = load_motion(input_file(o), motion_options(o));
   const std::string text = ext == ".csv" ? motion_csv(m) : motion_json(m);
-  std::ofstream f(out, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error(o.out + ": cannot open for writing");
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error(o.out + ": write failed");
+  write_text_file(out, text);
   std::fprintf(stderr, "pdtrack: wrote %d frames of %d bodies at %.3f Hz to %s\n", m.info.frame_count, human_body_count,
                m.rate_hz, o.out.c_str());
   return 0;

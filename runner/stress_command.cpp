@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "error_maps.hpp"
+#include "output_files.hpp"
 #include "pdtrack/tracker.hpp"
 #include "pdtrack/tracking_metrics.hpp"
 

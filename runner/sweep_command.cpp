@@ -3,14 +3,13 @@
 // (with kv = 2 sqrt(kp)).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <thread>
 
 #include "commands.hpp"
-#include "error_maps.hpp"
 #include "evaluation.hpp"
 #include "motion_inputs.hpp"
+#include "output_files.hpp"
 #include "progress.hpp"
 #include "report.hpp"
 
