@@ -55,19 +55,52 @@ double cpu_now_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// What one world tick (of every world in the benchmark) cost, per tick.
+struct TickCost {
+  double cpu_s = 0, wall_s = 0;
+};
+
+// Runs the benchmark loop, `tick()` once per iteration, and measures it.
+template <class Tick>
+TickCost time_ticks(benchmark::State& st, Tick&& tick) {
+  const double cpu0 = cpu_now_s();
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (auto _ : st) tick();
+  const double iterations = static_cast<double>(st.iterations());
+  return {(cpu_now_s() - cpu0) / iterations,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() / iterations};
+}
+
 // The counters of a many-character run: wall seconds per simulated second,
 // and from CPU time per world tick, CPU seconds per simulated second, CPU
 // per character and tick, and characters that one core runs in real time.
-void report(benchmark::State& st, int n, double tick_s, double cpu_per_tick_s, double wall_per_tick_s) {
-  st.counters["wall_s_per_sim_s"] = wall_per_tick_s / tick_s;
-  st.counters["cpu_s_per_sim_s"] = cpu_per_tick_s / tick_s;
-  st.counters["us_per_char"] = 1e6 * cpu_per_tick_s / n;
-  st.counters["realtime_chars"] = n * tick_s / cpu_per_tick_s;
+void report(benchmark::State& st, int n, double tick_s, const TickCost& cost) {
+  st.counters["wall_s_per_sim_s"] = cost.wall_s / tick_s;
+  st.counters["cpu_s_per_sim_s"] = cost.cpu_s / tick_s;
+  st.counters["us_per_char"] = 1e6 * cost.cpu_s / n;
+  st.counters["realtime_chars"] = n * tick_s / cost.cpu_s;
+}
+
+// Tracker k of a benchmark: clip k mod 8, its shared TrackedMotion or its
+// own, started 0.37 s later than tracker k - 1 so that the characters are in
+// different phases.
+std::unique_ptr<Tracker> make_tracker(PhysicsWorld& world, int k, bool share) {
+  const Clips& c = clips();
+  const size_t clip = static_cast<size_t>(k) % c.motions.size();
+  auto tracker = share ? std::make_unique<Tracker>(world, c.prepared[clip], Clips::options())
+                       : std::make_unique<Tracker>(world, c.motions[clip], Clips::options());
+  tracker->restart((k * 37) % static_cast<int>(c.motions[clip].frames.size()));
+  return tracker;
+}
+
+void count_divergences(benchmark::State& st, const std::vector<std::unique_ptr<Tracker>>& trackers) {
+  long divergences = 0;
+  for (const auto& t : trackers) divergences += t->status().divergence_events;
+  st.counters["divergences"] = static_cast<double>(divergences);
 }
 
 void run_many(benchmark::State& st, bool share) {
   const auto n = static_cast<int>(st.range(0));
-  const Clips& c = clips();
   PhysicsWorld world(0.01);
   // The trackers' share of a tick, from steady-clock stamps around them: the
   // hub runs its clear_forces callbacks, then its apply_forces ones, each in
@@ -77,40 +110,26 @@ void run_many(benchmark::State& st, bool share) {
   clock::time_point trackers_begin;
   clock::duration in_trackers{};
   world.pre_tick().add([&](double) { trackers_begin = clock::now(); }, TickPhase::clear_forces);
-  const TrackerOptions options = Clips::options();
   std::vector<std::unique_ptr<Tracker>> trackers;
   trackers.reserve(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    const size_t clip = static_cast<size_t>(k) % c.motions.size();
-    const RetargetedMotion& motion = c.motions[clip];
-    trackers.push_back(share ? std::make_unique<Tracker>(world, c.prepared[clip], options)
-                             : std::make_unique<Tracker>(world, motion, options));
-    // Offsets in time: 0.37 s apart, so the characters are in different phases.
-    trackers.back()->restart((k * 37) % static_cast<int>(motion.frames.size()));
-  }
+  for (int k = 0; k < n; ++k) trackers.push_back(make_tracker(world, k, share));
   world.pre_tick().add([&](double) { in_trackers += clock::now() - trackers_begin; });
 
-  const double cpu0 = cpu_now_s();
-  const clock::time_point wall0 = clock::now();
-  for (auto _ : st) world.step();
-  const double cpu_per_tick_s = (cpu_now_s() - cpu0) / static_cast<double>(st.iterations());
-  const auto wall = clock::now() - wall0;
-  const double tracker_share = std::chrono::duration<double>(in_trackers) / wall;
-  const double wall_per_tick_s = std::chrono::duration<double>(wall).count() / static_cast<double>(st.iterations());
-
-  long divergences = 0;
-  for (const auto& t : trackers) divergences += t->status().divergence_events;
-  st.SetLabel(c.cmu ? "CMU clips" : "default motion");
-  report(st, n, world.tick_s(), cpu_per_tick_s, wall_per_tick_s);
+  const TickCost cost = time_ticks(st, [&] { world.step(); });
+  const double tracker_share =
+      std::chrono::duration<double>(in_trackers).count() / (cost.wall_s * static_cast<double>(st.iterations()));
+  st.SetLabel(clips().cmu ? "CMU clips" : "default motion");
+  report(st, n, world.tick_s(), cost);
   // Of us_per_char: the trackers (read, measure, control, apply) and the rest (Bullet's step).
-  st.counters["trackers_us"] = tracker_share * 1e6 * cpu_per_tick_s / n;
-  st.counters["bullet_us"] = (1.0 - tracker_share) * 1e6 * cpu_per_tick_s / n;
-  st.counters["divergences"] = static_cast<double>(divergences);
+  st.counters["trackers_us"] = tracker_share * 1e6 * cost.cpu_s / n;
+  st.counters["bullet_us"] = (1.0 - tracker_share) * 1e6 * cost.cpu_s / n;
+  count_divergences(st, trackers);
 }
 
 // Bullet alone, for comparison: N of the same characters, posed and spinning
-// (every joint at 2 rad/s), gravity each tick, no controller. What a step of
-// N articulated bodies costs as N outgrows the caches.
+// (every coordinate at 2 rad/s or m/s), no gravity, forces reset each tick,
+// no controller. What a step of N articulated bodies costs as N outgrows the
+// caches.
 void BM_ManyBulletCharacters(benchmark::State& st) {
   const auto n = static_cast<int>(st.range(0));
   PhysicsWorld world(0.01, Vec3(0.0));  // no gravity: they float in place, forever the same cost
@@ -124,15 +143,12 @@ void BM_ManyBulletCharacters(benchmark::State& st) {
     characters.back()->add_to(world.bullet());
     characters.back()->set_state(s);
   }
-  world.pre_tick().add([&](double) {
-    for (auto& c : characters) c->begin_tick();
-  });
-  const double cpu0 = cpu_now_s();
-  const auto wall0 = std::chrono::steady_clock::now();
-  for (auto _ : st) world.step();
-  const double iterations = static_cast<double>(st.iterations());
-  report(st, n, world.tick_s(), (cpu_now_s() - cpu0) / iterations,
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() / iterations);
+  world.pre_tick().add(
+      [&](double) {
+        for (auto& c : characters) c->begin_tick();
+      },
+      TickPhase::clear_forces);
+  report(st, n, world.tick_s(), time_ticks(st, [&] { world.step(); }));
   for (auto& c : characters) c->remove_from(world.bullet());
 }
 
@@ -143,26 +159,16 @@ void BM_ManyBulletCharacters(benchmark::State& st) {
 void BM_ManyCharactersInSmallWorlds(benchmark::State& st) {
   const auto n = static_cast<int>(st.range(0));
   const auto per_world = static_cast<int>(st.range(1));
-  const Clips& c = clips();
-  const TrackerOptions options = Clips::options();
   std::vector<std::unique_ptr<PhysicsWorld>> worlds;
   std::vector<std::unique_ptr<Tracker>> trackers;
   for (int k = 0; k < n; ++k) {
     if (k % per_world == 0) worlds.push_back(std::make_unique<PhysicsWorld>(0.01));
-    const size_t clip = static_cast<size_t>(k) % c.motions.size();
-    trackers.push_back(std::make_unique<Tracker>(*worlds.back(), c.prepared[clip], options));
-    trackers.back()->restart((k * 37) % static_cast<int>(c.motions[clip].frames.size()));
+    trackers.push_back(make_tracker(*worlds.back(), k, true));
   }
-  const double cpu0 = cpu_now_s();
-  const auto wall0 = std::chrono::steady_clock::now();
-  for (auto _ : st)
-    for (auto& w : worlds) w->step();
-  const double iterations = static_cast<double>(st.iterations());
-  report(st, n, 0.01, (cpu_now_s() - cpu0) / iterations,
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() / iterations);
-  long divergences = 0;
-  for (const auto& t : trackers) divergences += t->status().divergence_events;
-  st.counters["divergences"] = static_cast<double>(divergences);
+  report(st, n, worlds.front()->tick_s(), time_ticks(st, [&] {
+           for (auto& w : worlds) w->step();
+         }));
+  count_divergences(st, trackers);
   trackers.clear();  // before their worlds
 }
 
