@@ -60,31 +60,28 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
 
 std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig& c,
                           const std::function<void(size_t, size_t)>& progress) {
-  struct Job {
-    size_t clip;
-    ErrorMethod method;
-    double scale;
-  };
-  std::vector<Job> jobs;
-  for (double scale : c.scales)
-    for (ErrorMethod m : c.methods)
-      for (size_t k = 0; k < clips.size(); ++k) jobs.push_back({k, m, scale});
-  if (jobs.empty()) return {};
+  if (c.methods.empty() || c.scales.empty() || clips.empty()) return {};
   // One prepared motion (models, trajectory) per clip and scale, shared by
   // the methods' runs; prepared here, where a bad clip's exception reaches
   // the caller (a worker thread's would end the process).
   std::vector<std::shared_ptr<const TrackedMotion>> prepared;
   for (double scale : c.scales)
     for (const Clip& clip : clips) prepared.push_back(prepare_motion(clip.motion, run_options(c.methods.front(), scale, c)));
-  auto motion_for = [&](const Job& job) -> const std::shared_ptr<const TrackedMotion>& {
-    const auto s = static_cast<size_t>(std::find(c.scales.begin(), c.scales.end(), job.scale) - c.scales.begin());
-    return prepared[s * clips.size() + job.clip];
+  // The runs in their fixed order (scale, method, clip); a run's scale is its motion's.
+  struct Job {
+    size_t clip;
+    ErrorMethod method;
+    const std::shared_ptr<const TrackedMotion>* motion;
   };
+  std::vector<Job> jobs;
+  for (size_t s = 0; s < c.scales.size(); ++s)
+    for (ErrorMethod m : c.methods)
+      for (size_t k = 0; k < clips.size(); ++k) jobs.push_back({k, m, &prepared[s * clips.size() + k]});
   std::vector<Run> runs(jobs.size());
   std::atomic<size_t> next{0}, done{0};
   auto worker = [&] {
     for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
-      runs[j] = simulate(motion_for(jobs[j]), jobs[j].clip, jobs[j].method, c);
+      runs[j] = simulate(*jobs[j].motion, jobs[j].clip, jobs[j].method, c);
       const size_t d = done.fetch_add(1) + 1;
       if (progress) progress(d, jobs.size());
     }
