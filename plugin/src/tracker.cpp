@@ -295,7 +295,11 @@ void Tracker::pre_tick(double step_s) {
     std::swap(measured_, previous_);
     measure(simulated_model(), simulated_state_, options_.velocity, has_previous_ ? previous_.get() : nullptr, step_s,
             *measured_);
-    bad = check_state("measured", measured_->state);
+    // The measured configuration is the one just checked (measure copies
+    // it); only its velocity, by differences, and the world poses are new.
+    const std::span<const double> v = measured_->state.velocity;
+    if (const long long k = first_bad_value(v, Limits::velocity); k >= 0)
+      bad = describe("measured velocity", k, v[static_cast<size_t>(k)]);
     if (bad.empty()) bad = check_world("measured", measured_->poses, measured_->velocities);
   }
 
