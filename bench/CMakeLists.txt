@@ -7,7 +7,7 @@ find_package(benchmark REQUIRED)
 
 add_library(pdtrack_bench_support STATIC bench_support.cpp)
 target_include_directories(pdtrack_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pdtrack_bench_support PUBLIC pdtrack)
+target_link_libraries(pdtrack_bench_support PUBLIC pdtrack::internal)
 target_compile_options(pdtrack_bench_support PRIVATE -Wall -Wextra)
 get_filename_component(PDTRACK_BENCH_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
 target_compile_definitions(pdtrack_bench_support PRIVATE

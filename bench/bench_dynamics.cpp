@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "pdtrack/kinematics.hpp"
-#include "pdtrack/mass_matrix.hpp"
-#include "pdtrack/rnea.hpp"
+#include "dynamics/kinematics.hpp"
+#include "dynamics/mass_matrix.hpp"
+#include "dynamics/rnea.hpp"
 
 namespace pdtrack::bench {
 namespace {

@@ -17,7 +17,7 @@
 
 #include "bench_support.hpp"
 #include "pdtrack/bullet_character.hpp"
-#include "pdtrack/human_model.hpp"
+#include "pdtrack/human.hpp"
 #include "pdtrack/tracker.hpp"
 
 namespace pdtrack::bench {
@@ -33,12 +33,12 @@ struct Clips {
     for (const auto& file : cmu_clips()) motions.push_back(load_clip(file, 4.0));
     cmu = !motions.empty();
     if (!cmu) motions.push_back(load_clip(default_motion_file(), 4.0));
-    for (const auto& m : motions) prepared.push_back(prepare_motion(m, options()));
+    for (const auto& m : motions) prepared.push_back(prepare_motion(m, options().motion));
   }
   static TrackerOptions options() {
     TrackerOptions o;
-    o.error.method = ErrorMethod::linear_compensation;  // the dearest of the three
-    o.loop = true;
+    o.settings.error.method = ErrorMethod::linear_compensation;  // the dearest of the three
+    o.settings.loop = true;
     return o;
   }
 };
@@ -87,7 +87,7 @@ void report(benchmark::State& st, int n, double tick_s, const TickCost& cost) {
 std::unique_ptr<Tracker> make_tracker(PhysicsWorld& world, int k, bool share) {
   const Clips& c = clips();
   const size_t clip = static_cast<size_t>(k) % c.motions.size();
-  auto tracker = share ? std::make_unique<Tracker>(world, c.prepared[clip], Clips::options())
+  auto tracker = share ? std::make_unique<Tracker>(world, c.prepared[clip], Clips::options().settings)
                        : std::make_unique<Tracker>(world, c.motions[clip], Clips::options());
   tracker->restart((k * 37) % static_cast<int>(c.motions[clip].frames.size()));
   return tracker;

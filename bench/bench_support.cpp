@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <random>
 
-#include "pdtrack/human_model.hpp"
-#include "pdtrack/rotation.hpp"
+#include "pdtrack/human.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack::bench {
 

@@ -9,9 +9,10 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "pdtrack/controller.hpp"
-#include "pdtrack/measurement.hpp"
+#include "control/controller.hpp"
+#include "control/measurement.hpp"
 #include "pdtrack/tracker.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack::bench {
 namespace {
@@ -114,9 +115,9 @@ BENCHMARK(BM_ControllerTick)->DenseRange(0, 2)->ArgName("method");
 void BM_FullTick(benchmark::State& st) {
   const TrackingInputs& in = tracking_inputs();
   TrackerOptions options;
-  options.error.method = methods[st.range(0)];
-  options.loop = true;
-  st.SetLabel(std::string(to_string(options.error.method)));
+  options.settings.error.method = methods[st.range(0)];
+  options.settings.loop = true;
+  st.SetLabel(std::string(to_string(options.settings.error.method)));
   PhysicsWorld world(1.0 / in.motion.rate_hz);
   Tracker tracker(world, in.motion, options);
   for (auto _ : st) world.step();

@@ -22,7 +22,7 @@ foreach(target bvh deepmimic subject skeleton_map)
   add_executable(fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${target}.cpp)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer ${_fuzz_flags} -Wall -Wextra)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${target} PRIVATE pdtrack)
+  target_link_libraries(fuzz_${target} PRIVATE pdtrack::internal)
   set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   if(PDTRACK_BUILD_TESTS)
     # Every seed once (no mutation): the seeds themselves must pass.

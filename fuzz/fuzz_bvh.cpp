@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "pdtrack/bvh.hpp"
+#include "motion/bvh.hpp"
 
 using namespace pdtrack;
 

@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "pdtrack/deepmimic.hpp"
+#include "motion/deepmimic.hpp"
 
 using namespace pdtrack;
 

@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "pdtrack/bvh.hpp"
-#include "pdtrack/retarget.hpp"
-#include "pdtrack/skeleton_map.hpp"
+#include "motion/bvh.hpp"
+#include "motion/retarget.hpp"
+#include "motion/skeleton_map.hpp"
 
 using namespace pdtrack;
 

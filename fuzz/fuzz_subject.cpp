@@ -5,8 +5,8 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "pdtrack/human_model.hpp"
-#include "pdtrack/subject.hpp"
+#include "pdtrack/human.hpp"
+#include "pdtrack/human.hpp"
 
 using namespace pdtrack;
 

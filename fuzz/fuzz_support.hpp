@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "pdtrack/motion.hpp"
-#include "pdtrack/rotation.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack::fuzz {
 

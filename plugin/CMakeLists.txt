@@ -1,11 +1,18 @@
 # The pdtrack library: no window, no GL. Depends on Bullet (double), GLM and
 # header-only nlohmann-json.
-file(GLOB PDTRACK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+#
+# Two faces (docs/conventions.md):
+#  - include/pdtrack/: the public headers a game includes (installed);
+#  - src/<layer>/: the sources and the internal headers, by layer (math,
+#    model, dynamics, motion, control, physics, tracker), included as
+#    "layer/name.hpp". The runner, the tests, the benchmarks, the fuzzers
+#    and the sandbox reach them through pdtrack::internal; a game never does.
+file(GLOB PDTRACK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 add_library(pdtrack ${PDTRACK_SOURCES})
 add_library(pdtrack::pdtrack ALIAS pdtrack)
-target_include_directories(pdtrack PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+target_include_directories(pdtrack
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(pdtrack PUBLIC cxx_std_20)
 target_compile_options(pdtrack PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pdtrack PUBLIC PkgConfig::BULLET glm::glm PRIVATE nlohmann_json::nlohmann_json)
@@ -13,6 +20,12 @@ include(GNUInstallDirs)
 target_compile_definitions(pdtrack PRIVATE PDTRACK_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PDTRACK_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pdtrack")
 set_target_properties(pdtrack PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME pdtrack)
+
+# The library's internals, for the project's own programs and tests (not installed).
+add_library(pdtrack_internal INTERFACE)
+add_library(pdtrack::internal ALIAS pdtrack_internal)
+target_include_directories(pdtrack_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pdtrack_internal INTERFACE pdtrack)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

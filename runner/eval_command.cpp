@@ -20,7 +20,7 @@ struct Options {
   std::string methods = "local,world,lincomp";
   std::string scales = "1.0,1.1";
   double beta = 1.0, kp = 200.0, rate_hz = 100.0, model_error_pct = 0.0;
-  std::string reference = "world", differences = "paper", velocity = "backward", start, end;
+  std::string reference = "world", differences = "paper", velocity = "backward_difference", start, end;
   bool lowpass = false, force = false;
   std::string json_file, csv_dir, exr_dir, map_file, subject_file;
   int threads = 0;
@@ -36,16 +36,12 @@ int run(const Options& o) {
     c.scales.push_back(v);
   }
   if (c.methods.empty() || c.scales.empty()) throw std::invalid_argument("--methods and --scales must not be empty");
-  c.beta = o.beta;
-  c.kp = o.kp;
-  c.reference = parse_reference_frame(o.reference);
-  if (o.differences != "paper" && o.differences != "aligned")
-    throw std::invalid_argument("--differences: expected paper or aligned");
-  c.differences = o.differences == "paper" ? Differences::paper : Differences::aligned;
-  if (o.velocity != "backward" && o.velocity != "simulator")
-    throw std::invalid_argument("--velocity: expected backward or simulator");
-  c.velocity = o.velocity == "backward" ? VelocitySource::backward_difference : VelocitySource::simulator;
-  c.model_error_fraction = o.model_error_pct / 100.0;
+  c.settings.error.beta = o.beta;
+  c.settings.gains = Gains::critically_damped(o.kp);
+  c.settings.error.reference = parse_reference_frame(o.reference);
+  c.settings.velocity = parse_velocity_source(o.velocity);
+  c.motion.differences = parse_differences(o.differences);
+  c.motion.model_error_fraction = o.model_error_pct / 100.0;
   c.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   c.keep_errors = !o.csv_dir.empty() || !o.exr_dir.empty();
 
@@ -71,7 +67,7 @@ int run(const Options& o) {
   const auto aggs = aggregate(runs, c);
 
   std::printf("# pdtrack evaluation: %zu clip(s), kp = %g, kv = %.3f, beta = %g, %s differences\n\n", clips.size(),
-              c.kp, 2 * std::sqrt(c.kp), c.beta, o.differences.c_str());
+              c.settings.gains.kp, c.settings.gains.kv, c.settings.error.beta, o.differences.c_str());
   std::printf("%s", markdown_tables(aggs, c, clips).c_str());
   int diverged = 0;
   for (const Run& r : runs) diverged += r.divergence_events;
@@ -110,7 +106,7 @@ Action add_eval_command(CLI::App& app) {
   sub->add_option("--reference", o->reference, "World method's reference frame: world or root")->capture_default_str();
   sub->add_option("--rate", o->rate_hz, "Simulation and resampling rate (Hz)")->check(CLI::Range(10.0, 10000.0))->capture_default_str();
   sub->add_option("--differences", o->differences, "Desired-motion differences: paper (forward) or aligned")->capture_default_str();
-  sub->add_option("--velocity", o->velocity, "Measured velocities: backward (differences) or simulator")->capture_default_str();
+  sub->add_option("--velocity", o->velocity, "Measured velocities: backward_difference (the paper's) or simulator")->capture_default_str();
   sub->add_option("--model-error", o->model_error_pct, "Controller's masses/inertias off by +-PCT per body (seeded)")
       ->check(CLI::Range(0.0, 90.0));
   sub->add_flag("--lowpass", o->lowpass, "Low-pass the capture at 6 Hz before resampling (the paper's processing)");

@@ -6,24 +6,23 @@
 
 namespace pdtrack::cli {
 
-TrackerOptions run_options(ErrorMethod method, double scale, const EvaluationConfig& c) {
-  TrackerOptions options;
-  options.error.method = method;
-  options.error.beta = c.beta;
-  options.error.reference = c.reference;
-  options.gains = Gains::critically_damped(c.kp);
-  options.scale = scale;
-  options.differences = c.differences;
-  options.velocity = c.velocity;
-  options.model_error_fraction = c.model_error_fraction;
-  return options;
+TrackerSettings run_settings(ErrorMethod method, const EvaluationConfig& c) {
+  TrackerSettings s = c.settings;
+  s.error.method = method;
+  return s;
+}
+
+TrackedMotionOptions motion_options(double scale, const EvaluationConfig& c) {
+  TrackedMotionOptions m = c.motion;
+  m.scale = scale;
+  return m;
 }
 
 Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_index, ErrorMethod method,
              const EvaluationConfig& c) {
   const double scale = motion->options().scale;
-  PhysicsWorld world(1.0 / motion->rate_hz());
-  Tracker tracker(world, motion, run_options(method, scale, c));
+  PhysicsWorld world(1.0 / motion->rate_hz(), motion->options().gravity_world_m_s2);
+  Tracker tracker(world, motion, run_settings(method, c));
   const Model& model = tracker.simulated_model();
   const auto bodies = static_cast<size_t>(model.body_count());
 
@@ -66,7 +65,7 @@ std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig
   // the caller (a worker thread's would end the process).
   std::vector<std::shared_ptr<const TrackedMotion>> prepared;
   for (double scale : c.scales)
-    for (const Clip& clip : clips) prepared.push_back(prepare_motion(clip.motion, run_options(c.methods.front(), scale, c)));
+    for (const Clip& clip : clips) prepared.push_back(prepare_motion(clip.motion, motion_options(scale, c)));
   // The runs in their fixed order (scale, method, clip); a run's scale is its motion's.
   struct Job {
     size_t clip;

@@ -8,19 +8,16 @@
 
 #include "pdtrack/motion.hpp"
 #include "pdtrack/tracker.hpp"
-#include "pdtrack/tracking_metrics.hpp"
+#include "control/tracking_metrics.hpp"
+#include "control/trajectory.hpp"
 
 namespace pdtrack::cli {
 
 struct EvaluationConfig {
   std::vector<ErrorMethod> methods = {ErrorMethod::local, ErrorMethod::world, ErrorMethod::linear_compensation};
   std::vector<double> scales = {1.0, 1.1};
-  double beta = 1.0;
-  double kp = 200.0;  // kv = 2 sqrt(kp)
-  ReferenceFrame reference = ReferenceFrame::world;
-  Differences differences = Differences::paper;
-  VelocitySource velocity = VelocitySource::backward_difference;
-  double model_error_fraction = 0.0;
+  TrackerSettings settings;     // every run's; each run sets its own error.method
+  TrackedMotionOptions motion;  // every clip's; each scale sets its own scale
   int threads = 1;
   bool keep_errors = false;  // per-step, per-body errors (for --csv and --exr)
 };
@@ -49,12 +46,14 @@ struct Run {
   std::vector<float> angular_deg, linear_cm;
 };
 
-// The tracker options of one run of `config` (its gains, differences, model error, ...).
-TrackerOptions run_options(ErrorMethod method, double scale, const EvaluationConfig& config);
+// The settings of one run of `config`: config.settings with `method`.
+TrackerSettings run_settings(ErrorMethod method, const EvaluationConfig& config);
+// The motion options of the runs at `scale`: config.motion at that scale.
+TrackedMotionOptions motion_options(double scale, const EvaluationConfig& config);
 
 // One clip, one method, one scale (the prepared motion's): simulate the
 // whole clip from its first frame. `motion` is prepared with
-// run_options(..., scale, config) and may be shared by the runs of the
+// motion_options(scale, config) and may be shared by the runs of the
 // other methods.
 Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_index, ErrorMethod method,
              const EvaluationConfig& config);

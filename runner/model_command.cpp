@@ -4,7 +4,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "pdtrack/human_model.hpp"
+#include "model/solid.hpp"
+#include "pdtrack/human.hpp"
 
 namespace pdtrack::cli {
 namespace {

@@ -9,7 +9,7 @@
 #include "commands.hpp"
 #include "output_files.hpp"
 #include "pdtrack/motion.hpp"
-#include "pdtrack/motion_export.hpp"
+#include "motion/motion_export.hpp"
 
 namespace pdtrack::cli {
 namespace {

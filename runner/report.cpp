@@ -93,13 +93,13 @@ nlohmann::json config_json(const EvaluationConfig& c) {
   for (auto m : c.methods) methods.push_back(std::string(to_string(m)));
   return {{"methods", methods},
           {"scales", c.scales},
-          {"beta", c.beta},
-          {"kp", c.kp},
-          {"kv", 2.0 * std::sqrt(c.kp)},
-          {"reference", std::string(to_string(c.reference))},
-          {"differences", c.differences == Differences::paper ? "paper" : "aligned"},
-          {"velocity", c.velocity == VelocitySource::backward_difference ? "backward_difference" : "simulator"},
-          {"model_error_fraction", c.model_error_fraction}};
+          {"beta", c.settings.error.beta},
+          {"kp", c.settings.gains.kp},
+          {"kv", c.settings.gains.kv},
+          {"reference", std::string(to_string(c.settings.error.reference))},
+          {"differences", std::string(to_string(c.motion.differences))},
+          {"velocity", std::string(to_string(c.settings.velocity))},
+          {"model_error_fraction", c.motion.model_error_fraction}};
 }
 
 nlohmann::json stats_json(const ErrorStats& s) {
@@ -129,7 +129,7 @@ nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector
   for (const Aggregate& a : aggs)
     results.push_back({{"method", std::string(to_string(a.method))},
                        {"scale", a.scale},
-                       {"beta", c.beta},
+                       {"beta", c.settings.error.beta},
                        {"steps", a.steps},
                        {"all", stats_json(a.stats.all)},
                        {"leaf", stats_json(a.stats.leaf)},

@@ -28,7 +28,9 @@
 #include "commands.hpp"
 #include "output_files.hpp"
 #include "pdtrack/tracker.hpp"
-#include "pdtrack/tracking_metrics.hpp"
+#include "control/tracking_metrics.hpp"
+#include "math/rotation.hpp"
+#include "control/trajectory.hpp"
 
 namespace pdtrack::cli {
 namespace {
@@ -178,7 +180,7 @@ Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod metho
   }
   PhysicsWorld world;
   TrackerOptions options;
-  options.error.method = method;
+  options.settings.error.method = method;
   options.log = [&t](const std::string& line) {
     if (t.log.size() < 40) t.log.push_back(line);
   };
@@ -484,8 +486,8 @@ int run_soak(const Options& o) {
   const RetargetedMotion motion = load_fast(files[0], 1.0, 0.0);
   PhysicsWorld world;
   TrackerOptions options;
-  options.error.method = methods[0];
-  options.loop = true;
+  options.settings.error.method = methods[0];
+  options.settings.loop = true;
   Tracker tracker(world, motion, options);
   const Model& model = tracker.simulated_model();
   const auto bodies = static_cast<size_t>(model.body_count());

@@ -50,8 +50,8 @@ int run(const Options& o) {
   EvaluationConfig base;
   base.methods = parse_methods(o.methods);
   base.scales = {o.scale};
-  base.beta = o.beta;
-  base.kp = o.kp;
+  base.settings.error.beta = o.beta;
+  base.settings.gains = Gains::critically_damped(o.kp);
   base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   InputOptions in;
   in.start = parse_time_point(o.start);
@@ -71,11 +71,11 @@ int run(const Options& o) {
     if (o.param == "scale") c.scales = {v};
     if (o.param == "beta") {
       if (!(v >= 0 && v <= 1)) throw std::invalid_argument("--values: beta must be in [0, 1]");
-      c.beta = v;
+      c.settings.error.beta = v;
     }
     if (o.param == "kp") {
       if (!(v > 0)) throw std::invalid_argument("--values: kp must be positive");
-      c.kp = v;
+      c.settings.gains = Gains::critically_damped(v);
     }
     const auto aggs = aggregate(evaluate(clips, c), c);
     bar.update(k + 1, values.size());

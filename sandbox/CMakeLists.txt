@@ -36,7 +36,7 @@ add_library(pdtrack_sandbox_core STATIC
   src/simulation.cpp)
 target_include_directories(pdtrack_sandbox_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(pdtrack_sandbox_core PRIVATE -Wall -Wextra)
-target_link_libraries(pdtrack_sandbox_core PUBLIC pdtrack::pdtrack PkgConfig::SANDBOX_STB OpenEXR::OpenEXR)
+target_link_libraries(pdtrack_sandbox_core PUBLIC pdtrack::internal PkgConfig::SANDBOX_STB OpenEXR::OpenEXR)
 # The library keeps PDTRACK_DATA_DIR private: the sandbox names its own
 # default data folder (overridden at run time by --data DIR).
 target_compile_definitions(pdtrack_sandbox_core PUBLIC PDTRACK_SANDBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -8,7 +8,7 @@ get_filename_component(PDTRACK_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLU
 
 add_library(pdtrack_test_support STATIC support/test_support.cpp support/synthetic_motion.cpp)
 target_include_directories(pdtrack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(pdtrack_test_support PUBLIC pdtrack GTest::gtest)
+target_link_libraries(pdtrack_test_support PUBLIC pdtrack::internal GTest::gtest)
 target_compile_definitions(pdtrack_test_support PUBLIC
   PDTRACK_SHARED_DIR="${PDTRACK_SHARED_DIR}"
   PDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -17,8 +17,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "pdtrack/bvh.hpp"
-#include "pdtrack/kinematics.hpp"
+#include "motion/bvh.hpp"
+#include "dynamics/kinematics.hpp"
 #include "pdtrack/motion.hpp"
 #include "test_support.hpp"
 

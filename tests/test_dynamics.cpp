@@ -5,11 +5,12 @@
 #include <random>
 
 #include "pdtrack/bullet_character.hpp"
-#include "pdtrack/kinematics.hpp"
-#include "pdtrack/mass_matrix.hpp"
+#include "dynamics/kinematics.hpp"
+#include "dynamics/mass_matrix.hpp"
 #include "pdtrack/physics_world.hpp"
-#include "pdtrack/rnea.hpp"
+#include "dynamics/rnea.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "pdtrack/controller.hpp"
-#include "pdtrack/state_error.hpp"
+#include "control/controller.hpp"
+#include "control/state_error.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

@@ -16,11 +16,11 @@
 #include <string>
 
 #include "../fuzz/fuzz_support.hpp"
-#include "pdtrack/bvh.hpp"
-#include "pdtrack/deepmimic.hpp"
-#include "pdtrack/human_model.hpp"
-#include "pdtrack/skeleton_map.hpp"
-#include "pdtrack/subject.hpp"
+#include "motion/bvh.hpp"
+#include "motion/deepmimic.hpp"
+#include "pdtrack/human.hpp"
+#include "motion/skeleton_map.hpp"
+#include "pdtrack/human.hpp"
 #include "test_support.hpp"
 
 namespace pdtrack {

@@ -18,6 +18,7 @@
 
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

@@ -10,9 +10,11 @@
 #include <set>
 #include <string>
 
-#include "pdtrack/human_model.hpp"
-#include "pdtrack/kinematics.hpp"
+#include "model/solid.hpp"
+#include "pdtrack/human.hpp"
+#include "dynamics/kinematics.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "pdtrack/bvh.hpp"
-#include "pdtrack/deepmimic.hpp"
-#include "pdtrack/kinematics.hpp"
+#include "motion/bvh.hpp"
+#include "motion/deepmimic.hpp"
+#include "dynamics/kinematics.hpp"
 #include "pdtrack/motion.hpp"
-#include "pdtrack/skeleton_map.hpp"
+#include "motion/skeleton_map.hpp"
 #include "test_support.hpp"
 
 namespace pdtrack {

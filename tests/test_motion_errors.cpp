@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "pdtrack/bvh.hpp"
-#include "pdtrack/deepmimic.hpp"
-#include "pdtrack/keyframes.hpp"
+#include "motion/bvh.hpp"
+#include "motion/deepmimic.hpp"
+#include "motion/keyframes.hpp"
 #include "pdtrack/motion.hpp"
-#include "pdtrack/skeleton_map.hpp"
+#include "motion/skeleton_map.hpp"
 
 namespace pdtrack {
 namespace {

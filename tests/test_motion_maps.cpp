@@ -13,11 +13,12 @@
 #include <string>
 #include <tuple>
 
-#include "pdtrack/bvh.hpp"
+#include "motion/bvh.hpp"
 #include "pdtrack/motion.hpp"
-#include "pdtrack/retarget.hpp"
-#include "pdtrack/skeleton_map.hpp"
+#include "motion/retarget.hpp"
+#include "motion/skeleton_map.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

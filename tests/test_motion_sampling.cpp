@@ -7,13 +7,14 @@
 #include <numbers>
 #include <vector>
 
-#include "pdtrack/keyframes.hpp"
-#include "pdtrack/kinematics.hpp"
-#include "pdtrack/lowpass.hpp"
+#include "motion/keyframes.hpp"
+#include "dynamics/kinematics.hpp"
+#include "motion/lowpass.hpp"
 #include "pdtrack/motion.hpp"
-#include "pdtrack/resample.hpp"
-#include "pdtrack/trajectory.hpp"
+#include "motion/resample.hpp"
+#include "control/trajectory.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

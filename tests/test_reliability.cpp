@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "pdtrack/tracker.hpp"
-#include "pdtrack/tracking_metrics.hpp"
+#include "control/tracking_metrics.hpp"
 #include "synthetic_motion.hpp"
+#include "math/rotation.hpp"
+#include "control/trajectory.hpp"
 
 namespace pdtrack {
 namespace {
@@ -234,7 +236,7 @@ TEST(Guard, NonFiniteGainsResetEveryTickAndTheLogIsRateLimited) {
 TEST(TorqueLimit, IsOffByDefault) {
   PhysicsWorld world;
   Tracker tracker(world, test::synthetic_motion(3.0, 0.8));
-  EXPECT_EQ(tracker.options().torque_limit, 0.0);
+  EXPECT_EQ(tracker.settings().torque_limit, 0.0);
   double largest = 0;
   for (int k = 0; k < 290; ++k) {
     world.step();
@@ -254,10 +256,10 @@ struct LimitRun {
 LimitRun run_with_limits(double limit, double hand_limit, int ticks = 290) {
   PhysicsWorld world;
   TrackerOptions options;
-  options.torque_limit = limit;
-  options.torque_limit_per_body.assign(18, -1.0);
-  options.torque_limit_per_body[left_hand] = hand_limit;
-  options.torque_limit_per_body[0] = 0.0;  // the root unlimited
+  options.settings.torque_limit = limit;
+  options.settings.torque_limit_per_body.assign(18, -1.0);
+  options.settings.torque_limit_per_body[left_hand] = hand_limit;
+  options.settings.torque_limit_per_body[0] = 0.0;  // the root unlimited
   Tracker tracker(world, test::synthetic_motion(3.0, 0.8), options);
   LimitRun r;
   State s;
@@ -305,7 +307,7 @@ TEST(TorqueLimit, BoundsEveryJointTorque) {
 TEST(TorqueLimit, NegativeIsRejected) {
   PhysicsWorld world;
   TrackerOptions options;
-  options.torque_limit = -1;
+  options.settings.torque_limit = -1;
   EXPECT_THROW(Tracker(world, test::still_motion(1.0), options), std::invalid_argument);
 }
 
@@ -313,10 +315,10 @@ TEST(TorqueLimit, NegativeIsRejected) {
 std::vector<unsigned char> run_bits(const RetargetedMotion& motion, ErrorMethod method) {
   PhysicsWorld world;
   TrackerOptions options;
-  options.error.method = method;
-  options.torque_limit = 150;  // the limit's solve is part of what must repeat
-  options.torque_limit_per_body.assign(18, -1.0);
-  options.torque_limit_per_body[0] = 0.0;
+  options.settings.error.method = method;
+  options.settings.torque_limit = 150;  // the limit's solve is part of what must repeat
+  options.settings.torque_limit_per_body.assign(18, -1.0);
+  options.settings.torque_limit_per_body[0] = 0.0;
   Tracker tracker(world, motion, options);
   Push push{tracker, thorax, Vec3(500, 0, 0), 100, 110};
   world.pre_tick().add([&](double s) { push(s); });

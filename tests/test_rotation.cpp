@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "pdtrack/rotation.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

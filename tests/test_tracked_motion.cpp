@@ -10,6 +10,8 @@
 
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
+#include "math/rotation.hpp"
+#include "control/trajectory.hpp"
 
 namespace pdtrack {
 namespace {
@@ -27,17 +29,17 @@ std::vector<double> snapshot(Tracker& tracker) {
 TEST(TrackedMotion, SharedAndOwnMotionsGiveBitIdenticalCharacters) {
   const RetargetedMotion motion = test::synthetic_motion(3.0);
   TrackerOptions options;
-  options.error.method = ErrorMethod::linear_compensation;
-  options.scale = 1.1;
-  options.model_error_fraction = 0.1;
+  options.settings.error.method = ErrorMethod::linear_compensation;
+  options.motion.scale = 1.1;
+  options.motion.model_error_fraction = 0.1;
 
   // Four characters on one shared motion, from different frames, beside four
   // that each prepared their own; the two groups live in separate worlds.
   PhysicsWorld shared_world, own_world;
-  const auto prepared = prepare_motion(motion, options);
+  const auto prepared = prepare_motion(motion, options.motion);
   std::vector<std::unique_ptr<Tracker>> shared, own;
   for (int k = 0; k < 4; ++k) {
-    shared.push_back(std::make_unique<Tracker>(shared_world, prepared, options));
+    shared.push_back(std::make_unique<Tracker>(shared_world, prepared, options.settings));
     own.push_back(std::make_unique<Tracker>(own_world, motion, options));
     shared.back()->restart(37 * k);
     own.back()->restart(37 * k);
@@ -55,42 +57,29 @@ TEST(TrackedMotion, SharedAndOwnMotionsGiveBitIdenticalCharacters) {
   }
 }
 
-TEST(TrackedMotion, OptionsThatDisagreeWithTheSharedMotionAreRefused) {
+// The world is the one source of gravity: a tracker that prepares its own
+// motion takes the world's, and a shared motion made for another gravity is
+// refused by name (it would track with the wrong weight).
+TEST(TrackedMotion, AMotionPreparedForAnotherGravityIsRefused) {
   const RetargetedMotion motion = test::synthetic_motion(1.0);
-  PhysicsWorld world;
-  TrackerOptions built;
-  built.scale = 1.1;
-  const auto prepared = prepare_motion(motion, built);
-  TrackerOptions other = built;
-  other.scale = 1.0;
+  PhysicsWorld moon(0.01, Vec3(0.0, 0.0, -1.62));
+  const auto earth_motion = prepare_motion(motion);
   try {
-    Tracker tracker(world, prepared, other);
+    Tracker tracker(moon, earth_motion);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("options.scale (1.000000) differs from the shared TrackedMotion's (1.100000)"),
+    EXPECT_NE(std::string(e.what()).find("the world's gravity (0, 0, -1.62) m/s^2 differs from the TrackedMotion's "
+                                         "(0, 0, -9.81)"),
               std::string::npos)
         << e.what();
   }
-  other = built;
-  other.differences = Differences::aligned;
-  try {
-    Tracker tracker(world, prepared, other);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("options.differences (aligned) differs from the shared TrackedMotion's (paper)"),
-              std::string::npos)
-        << e.what();
-  }
-  other = built;
-  other.model_error_fraction = 0.1;
-  EXPECT_THROW(Tracker(world, prepared, other), std::invalid_argument);
-  EXPECT_THROW(Tracker(world, std::shared_ptr<const TrackedMotion>{}, built), std::invalid_argument);
-  // The options a TrackedMotion does not depend on may differ per tracker.
-  other = built;
-  other.error.method = ErrorMethod::world;
-  other.gains = Gains::critically_damped(400);
-  other.loop = true;
-  EXPECT_NO_THROW(Tracker(world, prepared, other));
+  EXPECT_THROW(Tracker(moon, std::shared_ptr<const TrackedMotion>{}), std::invalid_argument);
+  Tracker own(moon, motion);
+  EXPECT_EQ(own.simulated_model().gravity_world(), Vec3(0.0, 0.0, -1.62));
+  EXPECT_EQ(own.controller_model().gravity_world(), Vec3(0.0, 0.0, -1.62));
+  TrackedMotionOptions lunar;
+  lunar.gravity_world_m_s2 = Vec3(0.0, 0.0, -1.62);
+  EXPECT_NO_THROW(Tracker(moon, prepare_motion(motion, lunar)));
 }
 
 TEST(TrackedMotion, EveryFrameIsCheckedOnceAtBuild) {
@@ -116,7 +105,7 @@ TEST(TrackedMotion, TheEndOfANonLoopingClipIsHeldAtRest) {
   const RetargetedMotion motion = test::synthetic_motion(2.0, 0.5);
   PhysicsWorld world;
   TrackerOptions options;
-  options.error.method = ErrorMethod::world;
+  options.settings.error.method = ErrorMethod::world;
   Tracker tracker(world, motion, options);
   const int last = tracker.trajectory().frame_count() - 1;
   // The motion is still moving at its end: a frozen target with its velocity would be felt.

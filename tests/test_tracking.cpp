@@ -7,6 +7,8 @@
 
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
+#include "math/rotation.hpp"
+#include "control/trajectory.hpp"
 
 namespace pdtrack {
 namespace {
@@ -59,8 +61,8 @@ TEST(Tracking, ComputedTorqueStaysOnASmoothTrajectoryOfAll57Dof) {
 TEST(Tracking, AlignedDifferencesTrackExactly) {
   PhysicsWorld world;
   TrackerOptions options;
-  options.differences = Differences::aligned;
-  options.velocity = VelocitySource::simulator;
+  options.motion.differences = Differences::aligned;
+  options.settings.velocity = VelocitySource::simulator;
   Tracker tracker(world, test::synthetic_motion(10.0), options);
   const JointSpaceError worst = worst_error_over(world, tracker, 998);
   std::printf("aligned: max joint error %.3g rad, max root error %.3g m\n", worst.rotation_rad, worst.root_m);
@@ -75,14 +77,14 @@ TEST(Tracking, AlignedDifferencesTrackExactly) {
 TEST(Tracking, InitialOffsetDecaysLikeACriticallyDampedSystem) {
   PhysicsWorld world;
   TrackerOptions options;
-  options.velocity = VelocitySource::simulator;  // the continuous-time law, without the difference's lag
+  options.settings.velocity = VelocitySource::simulator;  // the continuous-time law, without the difference's lag
   Tracker tracker(world, test::still_motion(3.0), options);
   State s = tracker.trajectory().state(0);
   const int joint = 9;  // right upper arm
   const double e0 = 0.2;
   s.rotation[joint] = s.rotation[joint] * quat_from_rotation_vector(Vec3(e0, 0, 0));
   tracker.character().set_state(s);
-  const double w = std::sqrt(options.gains.kp);
+  const double w = std::sqrt(options.settings.gains.kp);
   double worst = 0;
   for (int k = 1; k <= 150; ++k) {
     world.step();
@@ -125,9 +127,9 @@ TEST(Tracking, SettingsChangeLiveWithoutAReset) {
     for (size_t i = 0; i < poses.size(); ++i)
       worst_cm = std::max(worst_cm, 100 * glm::length(poses[i].origin_world_m - desired[i].origin_world_m));
   }
-  EXPECT_EQ(tracker.options().error.method, ErrorMethod::linear_compensation);
-  EXPECT_EQ(tracker.options().error.beta, 0.5);
-  EXPECT_EQ(tracker.options().gains.kp_of(head), 100);
+  EXPECT_EQ(tracker.settings().error.method, ErrorMethod::linear_compensation);
+  EXPECT_EQ(tracker.settings().error.beta, 0.5);
+  EXPECT_EQ(tracker.settings().gains.kp_of(head), 100);
   EXPECT_EQ(tracker.status().divergence_events, 0);
   EXPECT_LT(worst_cm, 5.0);
   EXPECT_THROW(tracker.set_beta(1.5), std::invalid_argument);
@@ -139,8 +141,8 @@ TEST_P(EveryMethod, TracksSyntheticMotionWithoutDivergingAtBothScales) {
   for (double scale : {1.0, 1.1}) {
     PhysicsWorld world;
     TrackerOptions options;
-    options.error.method = GetParam();
-    options.scale = scale;
+    options.settings.error.method = GetParam();
+    options.motion.scale = scale;
     Tracker tracker(world, test::synthetic_motion(5.0), options);
     std::vector<BodyPose> poses(18);
     double worst_cm = 0;

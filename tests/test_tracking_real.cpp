@@ -8,8 +8,10 @@
 #include <numbers>
 
 #include "pdtrack/tracker.hpp"
-#include "pdtrack/tracking_metrics.hpp"
+#include "control/tracking_metrics.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
+#include "control/trajectory.hpp"
 
 namespace pdtrack {
 namespace {
@@ -26,7 +28,7 @@ TEST_P(RealClip, TracksTheWholeClipWithBoundedError) {
   PDTRACK_REQUIRE_SHARED();
   PhysicsWorld world;
   TrackerOptions options;
-  options.error.method = GetParam();
+  options.settings.error.method = GetParam();
   Tracker tracker(world, walk(), options);
   std::vector<BodyPose> poses(18);
   std::vector<double> ang(18), lin(18);
@@ -51,7 +53,7 @@ TEST_P(RealClip, ConvergesBackFromATwentyDegreeShoulderOffset) {
   PDTRACK_REQUIRE_SHARED();
   const RetargetedMotion motion = walk();
   TrackerOptions options;
-  options.error.method = GetParam();
+  options.settings.error.method = GetParam();
   // The same run twice: unperturbed, and with the right shoulder joint
   // turned 20 degrees off at the start.
   double error_deg[2][3] = {};  // at 0.0 s, 0.5 s, 1.0 s

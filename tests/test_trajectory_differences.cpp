@@ -9,9 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "pdtrack/kinematics.hpp"
-#include "pdtrack/trajectory.hpp"
+#include "dynamics/kinematics.hpp"
+#include "control/trajectory.hpp"
 #include "test_support.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack {
 namespace {

@@ -27,7 +27,8 @@ foreach(variant headers shipped)
     set(pin_target pinocchio::pinocchio_default)
   endif()
   add_executable(${target} main.cpp pinocchio_model.cpp ${PDTRACK_BENCH_DIR}/bench_support.cpp)
-  target_include_directories(${target} PRIVATE ${PDTRACK_BENCH_DIR})
+  # The RNEA is internal to the library: its headers come from the source tree.
+  target_include_directories(${target} PRIVATE ${PDTRACK_BENCH_DIR} ${PDTRACK_BENCH_DIR}/../plugin/src)
   target_link_libraries(${target} PRIVATE pdtrack::pdtrack ${pin_target} benchmark::benchmark)
   target_compile_definitions(${target} PRIVATE PDTRACK_PINOCCHIO_VARIANT="${variant}"
     PDTRACK_SOURCE_DIR="${PDTRACK_BENCH_DIR}/.." PDTRACK_SHARED_DIR="${PDTRACK_BENCH_DIR}/../../shared")

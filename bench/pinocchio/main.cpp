@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "pdtrack/mass_matrix.hpp"
-#include "pdtrack/rnea.hpp"
+#include "dynamics/mass_matrix.hpp"
+#include "dynamics/rnea.hpp"
 #include "pinocchio_model.hpp"
 
 namespace pdtrack::bench {

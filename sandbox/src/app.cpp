@@ -54,10 +54,10 @@ App::App(const Options& options)
   for (auto& c : clips_) c.label = clip_label(c.file);
 
   SimulationSettings s;
-  s.method = options_.method;
-  s.reference = options_.reference;
-  s.beta = options_.beta;
-  s.kp = options_.kp;
+  s.tracker.error.method = options_.method;
+  s.tracker.error.reference = options_.reference;
+  s.tracker.error.beta = options_.beta;
+  s.tracker.gains = pdtrack::Gains::critically_damped(options_.kp);
   s.scale = options_.scale;
   sim_ = std::make_unique<Simulation>(load_clip(clips_.front().file), s);  // the first clip must load
   character_changed();
@@ -103,8 +103,8 @@ void App::perform(Action action) {
     case Action::method_local: sim_->set_method(pdtrack::ErrorMethod::local); break;
     case Action::method_world: sim_->set_method(pdtrack::ErrorMethod::world); break;
     case Action::method_lincomp: sim_->set_method(pdtrack::ErrorMethod::linear_compensation); break;
-    case Action::beta_down: sim_->set_beta(std::round((sim_->settings().beta - 0.1) * 10) / 10); break;
-    case Action::beta_up: sim_->set_beta(std::round((sim_->settings().beta + 0.1) * 10) / 10); break;
+    case Action::beta_down: sim_->set_beta(std::round((sim_->settings().tracker.error.beta - 0.1) * 10) / 10); break;
+    case Action::beta_up: sim_->set_beta(std::round((sim_->settings().tracker.error.beta + 0.1) * 10) / 10); break;
     case Action::toggle_scale:
       sim_->set_scale(sim_->settings().scale == 1.0 ? 1.1 : 1.0);
       character_changed();
@@ -118,7 +118,7 @@ void App::perform(Action action) {
     case Action::next_clip: select_clip(current_clip_ + 1); break;
     case Action::previous_clip: select_clip(current_clip_ - 1); break;
     case Action::cycle_gains: {
-      const auto* it = std::find(std::begin(kp_choices), std::end(kp_choices), sim_->settings().kp);
+      const auto* it = std::find(std::begin(kp_choices), std::end(kp_choices), sim_->settings().tracker.gains.kp);
       sim_->set_kp(it == std::end(kp_choices) || it + 1 == std::end(kp_choices) ? kp_choices[0] : *(it + 1));
       break;
     }
@@ -156,7 +156,7 @@ void App::print_status(const std::string& event) const {
   // method is the one the panel shows (reported_method).
   std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld linear_cm %.3f\n",
               frame_, event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
-              sim_->settings().beta, sim_->settings().kp, view_.paused ? 1 : 0, sim_->ticks(),
+              sim_->settings().tracker.error.beta, sim_->settings().tracker.gains.kp, view_.paused ? 1 : 0, sim_->ticks(),
               sim_->errors().latest(ErrorMonitor::linear_all));
   std::fflush(stdout);
 }
@@ -210,7 +210,7 @@ void App::render_frame(double elapsed_s) {
   v.show_simulated = view_.simulated;
   v.show_desired = view_.desired;
   v.show_shadows = view_.shadows;
-  if (view_.targets && sim_->settings().method == pdtrack::ErrorMethod::linear_compensation)
+  if (view_.targets && sim_->settings().tracker.error.method == pdtrack::ErrorMethod::linear_compensation)
     v.compensation = sim_->tracker().compensation();
   v.highlighted_body = pushed_body_;
   renderer_.render(v, fb_w, fb_h);

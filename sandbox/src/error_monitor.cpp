@@ -2,7 +2,7 @@
 
 #include <numbers>
 
-#include "pdtrack/rotation.hpp"
+#include "math/rotation.hpp"
 
 namespace sandbox {
 

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "pdtrack/kinematics.hpp"
+#include "dynamics/kinematics.hpp"
 #include "pdtrack/model.hpp"
 
 namespace sandbox {

@@ -8,7 +8,7 @@
 
 #include <glm/glm.hpp>
 
-#include "pdtrack/solid.hpp"
+#include "model/solid.hpp"
 
 namespace sandbox {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pdtrack/state_error.hpp"
+#include "control/state_error.hpp"
 
 namespace sandbox {
 

@@ -6,7 +6,7 @@
 
 #include "camera.hpp"
 #include "meshes.hpp"
-#include "pdtrack/kinematics.hpp"
+#include "dynamics/kinematics.hpp"
 #include "pdtrack/model.hpp"
 
 namespace sandbox {

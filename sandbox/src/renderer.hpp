@@ -11,9 +11,9 @@
 
 #include "image_files.hpp"
 #include "meshes.hpp"
-#include "pdtrack/kinematics.hpp"
+#include "dynamics/kinematics.hpp"
 #include "pdtrack/model.hpp"
-#include "pdtrack/state_error.hpp"
+#include "control/state_error.hpp"
 
 namespace sandbox {
 

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "pdtrack/rotation.hpp"
+#include "math/rotation.hpp"
+#include "control/measurement.hpp"
+#include "control/trajectory.hpp"
 
 namespace sandbox {
 namespace {
@@ -33,12 +35,8 @@ void Simulation::build(int frame) {
     tracker_.reset();  // takes its character out of the world
   }
   pdtrack::TrackerOptions options;
-  options.error.method = settings_.method;
-  options.error.beta = settings_.beta;
-  options.error.reference = settings_.reference;
-  options.gains = pdtrack::Gains::critically_damped(settings_.kp);
-  options.scale = settings_.scale;
-  options.loop = true;  // a demo plays on
+  options.settings = settings_.tracker;
+  options.motion.scale = settings_.scale;
   tracker_ = std::make_unique<pdtrack::Tracker>(*world_, motion_, options);
   tracker_->restart(frame);
   // Registered after the tracker's (the hub runs callbacks in order): it
@@ -65,31 +63,31 @@ void Simulation::replace_motion(pdtrack::RetargetedMotion motion) {
 }
 
 void Simulation::set_method(pdtrack::ErrorMethod method) {
-  if (settings_.method == method) return;  // nothing changes: the running measures go on
-  settings_.method = method;
+  if (settings_.tracker.error.method == method) return;  // nothing changes: the running measures go on
+  settings_.tracker.error.method = method;
   tracker_->set_method(method);
   errors_.reset();  // the running measures are per method, as the paper's tables
 }
 
 void Simulation::set_beta(double beta) {
   beta = std::clamp(beta, 0.0, 1.0);
-  if (settings_.beta == beta) return;
-  settings_.beta = beta;
-  tracker_->set_beta(settings_.beta);
+  if (settings_.tracker.error.beta == beta) return;
+  settings_.tracker.error.beta = beta;
+  tracker_->set_beta(settings_.tracker.error.beta);
   errors_.reset();
 }
 
 void Simulation::set_reference(pdtrack::ReferenceFrame frame) {
-  if (settings_.reference == frame) return;  // nothing changes: the running measures go on
-  settings_.reference = frame;
+  if (settings_.tracker.error.reference == frame) return;  // nothing changes: the running measures go on
+  settings_.tracker.error.reference = frame;
   tracker_->set_reference(frame);
   errors_.reset();
 }
 
 void Simulation::set_kp(double kp) {
-  if (settings_.kp == kp) return;  // nothing changes: the running measures go on
-  settings_.kp = kp;
-  tracker_->set_gains(pdtrack::Gains::critically_damped(kp));
+  if (settings_.tracker.gains.kp == kp) return;  // nothing changes: the running measures go on
+  settings_.tracker.gains = pdtrack::Gains::critically_damped(kp);
+  tracker_->set_gains(settings_.tracker.gains);
   errors_.reset();
 }
 

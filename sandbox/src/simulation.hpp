@@ -16,11 +16,8 @@
 namespace sandbox {
 
 struct SimulationSettings {
-  pdtrack::ErrorMethod method = pdtrack::ErrorMethod::local;
-  double beta = 1.0;
-  pdtrack::ReferenceFrame reference = pdtrack::ReferenceFrame::world;
-  double kp = 200.0;   // 1/s^2; kv = 2 sqrt(kp) (critically damped, as the paper)
-  double scale = 1.0;  // the simulated model's kinematic dimensions
+  pdtrack::TrackerSettings tracker{.loop = true};  // live; kv = 2 sqrt(kp) (critically damped, as the paper); a demo plays on
+  double scale = 1.0;  // the simulated model's kinematic dimensions (TrackedMotionOptions::scale)
 };
 
 // Whether the physics keeps up with the wall clock, over the last second.

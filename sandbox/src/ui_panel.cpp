@@ -9,6 +9,7 @@
 
 #include "input.hpp"
 #include "window.hpp"
+#include "control/trajectory.hpp"
 
 namespace sandbox {
 
@@ -23,7 +24,7 @@ void section(const char* title) {
 }  // namespace
 
 std::string reported_method(const Simulation& s) {
-  return std::string(pdtrack::to_string(s.tracker().options().error.method));
+  return std::string(pdtrack::to_string(s.tracker().settings().error.method));
 }
 
 UiPanel::UiPanel(Window& window) {
@@ -117,25 +118,25 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
 
   section("controller");
   ImGui::Text("method: %s", reported_method(sim).c_str());
-  int method = int(sim.settings().method);
+  int method = int(sim.settings().tracker.error.method);
   bool changed = ImGui::RadioButton("Local", &method, int(pdtrack::ErrorMethod::local));
   ImGui::SameLine();
   changed |= ImGui::RadioButton("World", &method, int(pdtrack::ErrorMethod::world));
   ImGui::SameLine();
   changed |= ImGui::RadioButton("Lin. Comp.", &method, int(pdtrack::ErrorMethod::linear_compensation));
   if (changed) sim.set_method(pdtrack::ErrorMethod(method));
-  float beta = float(sim.settings().beta);
+  float beta = float(sim.settings().tracker.error.beta);
   if (ImGui::SliderFloat("beta", &beta, 0.0f, 1.0f, "%.2f")) sim.set_beta(beta);
-  int reference = int(sim.settings().reference);
+  int reference = int(sim.settings().tracker.error.reference);
   const char* references[] = {"world (l = 0)", "root (l = 1)"};
   if (ImGui::Combo("reference", &reference, references, 2)) sim.set_reference(pdtrack::ReferenceFrame(reference));
   char kp_label[64];
-  std::snprintf(kp_label, sizeof kp_label, "kp %.0f, kv %.2f", sim.settings().kp, 2 * std::sqrt(sim.settings().kp));
+  std::snprintf(kp_label, sizeof kp_label, "kp %.0f, kv %.2f", sim.settings().tracker.gains.kp, 2 * std::sqrt(sim.settings().tracker.gains.kp));
   if (ImGui::BeginCombo("gains", kp_label)) {
     for (double kp : ctx.kp_choices) {
       char l[32];
       std::snprintf(l, sizeof l, "kp %.0f", kp);
-      if (ImGui::Selectable(l, kp == sim.settings().kp)) sim.set_kp(kp);
+      if (ImGui::Selectable(l, kp == sim.settings().tracker.gains.kp)) sim.set_kp(kp);
     }
     ImGui::EndCombo();
   }

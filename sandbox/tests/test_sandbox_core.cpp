@@ -13,9 +13,10 @@
 #include "image_files.hpp"
 #include "key_script.hpp"
 #include "meshes.hpp"
-#include "pdtrack/human_model.hpp"
-#include "pdtrack/kinematics.hpp"
+#include "pdtrack/human.hpp"
+#include "dynamics/kinematics.hpp"
 #include "picking.hpp"
+#include "math/rotation.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "pdtrack/bullet_character.hpp"
-#include "pdtrack/human_model.hpp"
+#include "pdtrack/human.hpp"
 #include "pdtrack/physics_world.hpp"
 
 int main() {

@@ -1,4 +1,5 @@
 #include "synthetic_motion.hpp"
+#include "math/rotation.hpp"
 
 #include <cmath>
 #include <numbers>

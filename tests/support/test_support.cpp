@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "pdtrack/human_model.hpp"
-#include "pdtrack/rotation.hpp"
+#include "pdtrack/human.hpp"
+#include "math/rotation.hpp"
 
 namespace pdtrack::test {
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <span>
 
-#include "pdtrack/kinematics.hpp"
+#include "pdtrack/math.hpp"
 #include "pdtrack/state.hpp"
 
 class btMultiBody;
@@ -43,7 +43,8 @@ class BulletCharacter {
   void read_poses(std::span<BodyPose> poses) const;
 
   // Starts a tick's forces from a clean slate: clears every force and torque
-  // on the multibody and adds gravity (the model's). Call it from a
+  // on the multibody and adds gravity: the world's, the one source of it
+  // (the model's when the character is in no world). Call it from a
   // TickPhase::clear_forces callback, before anything adds forces (a
   // Tracker does this for its character): a world that takes several
   // internal steps per stepSimulation() call keeps forces between them, and
@@ -64,7 +65,9 @@ class BulletCharacter {
 
  private:
   struct Scratch;
+  void clear_forces_to_gravity(const Vec3& g);
   const Model& model_;
+  btMultiBodyDynamicsWorld* world_ = nullptr;  // the world it was added to
   std::unique_ptr<btMultiBody> body_;
   std::unique_ptr<Scratch> scratch_;  // Bullet's work arrays, reused (no allocation per tick)
 };

@@ -15,10 +15,37 @@
 #include <string_view>
 #include <vector>
 
-#include "pdtrack/rotation.hpp"
-#include "pdtrack/solid.hpp"
+#include "pdtrack/math.hpp"
 
 namespace pdtrack {
+
+// A homogeneous solid of the Hanavan-Kwon body model (docs/body-model.md):
+// in its own frame its axis runs along +z from 0 to length_m, its a
+// semi-axes along x and its b semi-axes along y; body_from_solid and
+// origin_m place that frame in the body's. Its mass properties:
+// model/solid.hpp.
+enum class SolidKind {
+  elliptical_frustum,   // a(t), b(t) linear in t = z/L: cones, cylinders and the general "elliptical solid"
+  ellipsoid,            // semi-axes a (x), b (y), c = L/2 (z), centred at z0 + L/2
+  elliptical_cylinder_cap,  // the part x >= h*a of an elliptical cylinder (clavicle split, docs/body-model.md)
+  elliptical_cylinder_core, // an elliptical cylinder less both caps |x| >= h*a
+};
+
+struct Solid {
+  SolidKind kind = SolidKind::elliptical_frustum;
+  double a0_m = 0, b0_m = 0;  // semi-axes at the z0 end (ellipsoid, cylinder parts: the only ones)
+  double a1_m = 0, b1_m = 0;  // semi-axes at the far end (frustum only)
+  double length_m = 0;        // extent along the axis
+  double cut = 0.5;           // h of the cap/core kinds, as a fraction of a
+  // Placement in the body frame: body_from_solid rotation and the position of
+  // the solid's z = 0 end centre. Solids of the trunk and limbs use identity.
+  Quat body_from_solid = Quat(1, 0, 0, 0);
+  Vec3 origin_m = Vec3(0.0);
+};
+
+// Earth's gravity in pdtrack's world frame (Z up): the default of the
+// models and of PhysicsWorld, written here once.
+inline Vec3 standard_gravity_world() { return Vec3(0.0, 0.0, -9.81); }
 
 struct Body {
   std::string name;
@@ -36,7 +63,7 @@ class Model {
   // Validates the tree (regular numbering, positive masses and inertias that
   // satisfy the triangle inequality) and precomputes the paper's index arrays.
   // Throws std::invalid_argument naming the offending body.
-  explicit Model(std::vector<Body> bodies, Vec3 gravity_world_m_s2 = Vec3(0.0, 0.0, -9.81));
+  explicit Model(std::vector<Body> bodies, Vec3 gravity_world_m_s2 = standard_gravity_world());
 
   int body_count() const { return static_cast<int>(bodies_.size()); }
   // 6 for the root plus 3 per spherical joint.

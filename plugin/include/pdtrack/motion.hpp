@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "pdtrack/human_model.hpp"
+#include "pdtrack/human.hpp"
 #include "pdtrack/state.hpp"
 
 namespace pdtrack {

@@ -5,8 +5,8 @@
 // own rate.
 #include <memory>
 
+#include "pdtrack/model.hpp"
 #include "pdtrack/pre_tick_hub.hpp"
-#include "pdtrack/rotation.hpp"
 
 class btMultiBodyDynamicsWorld;
 
@@ -14,7 +14,7 @@ namespace pdtrack {
 
 class PhysicsWorld {
  public:
-  explicit PhysicsWorld(double tick_s = 0.01, Vec3 gravity_world_m_s2 = Vec3(0.0, 0.0, -9.81));
+  explicit PhysicsWorld(double tick_s = 0.01, Vec3 gravity_world_m_s2 = standard_gravity_world());
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;

@@ -10,37 +10,38 @@
 // playing one clip pays for one trajectory (~3.4 KB a frame, 1.4 MB for 4 s
 // of 100 Hz motion) and one set of models, not one per character; and the
 // guard's check of every desired frame runs once here, not on every tick.
-#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "pdtrack/model.hpp"
 #include "pdtrack/motion.hpp"
-#include "pdtrack/trajectory.hpp"
+#include "pdtrack/settings.hpp"
 
 namespace pdtrack {
 
-// What a TrackedMotion is built with (TrackerOptions has the same fields).
-struct TrackedMotionOptions {
-  double scale = 1.0;  // the simulated model's kinematic dimensions (paper: 1.0 and 1.1)
-  Differences differences = Differences::paper;
-  double model_error_fraction = 0.0;  // the controller's masses/inertias off by +-fraction
-  std::uint64_t model_error_seed = 1;
-};
+class Trajectory;  // control/trajectory.hpp (internal)
 
 class TrackedMotion {
  public:
   // Throws std::invalid_argument when the motion has fewer than 3 frames or
   // no frame the guard accepts.
-  TrackedMotion(const RetargetedMotion& motion, const TrackedMotionOptions& options = {});
+  explicit TrackedMotion(const RetargetedMotion& motion, const TrackedMotionOptions& options = {});
+  ~TrackedMotion();
+  TrackedMotion(const TrackedMotion&) = delete;
+  TrackedMotion& operator=(const TrackedMotion&) = delete;
 
   const TrackedMotionOptions& options() const { return options_; }
-  double rate_hz() const { return trajectory_.rate_hz(); }
+  double rate_hz() const;
+  int frame_count() const;
+  double duration_s() const;
   const Model& trajectory_model() const { return original_; }
   const Model& simulated_model() const { return simulated_; }
   const Model& controller_model() const { return controller_; }
-  const Trajectory& trajectory() const { return trajectory_; }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  // World poses of the desired motion at frame n (trajectory_model()'s bodies).
+  void desired_poses(int n, std::span<BodyPose> poses) const;
 
   // The guard's verdict on frame n's desired sample (finite, within
   // TrackerGuardLimits), and what is wrong with it when it is not.
@@ -52,8 +53,12 @@ class TrackedMotion {
  private:
   TrackedMotionOptions options_;
   Model original_, simulated_, controller_;
-  Trajectory trajectory_;
+  std::unique_ptr<const Trajectory> trajectory_;
   std::vector<char> valid_;  // per frame
 };
+
+// Builds a TrackedMotion to share between trackers.
+std::shared_ptr<const TrackedMotion> prepare_motion(const RetargetedMotion& motion,
+                                                    const TrackedMotionOptions& options = {});
 
 }  // namespace pdtrack

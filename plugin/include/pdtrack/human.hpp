@@ -1,0 +1,93 @@
+#pragma once
+// The paper's 18-body human (sec. 4.1): the subject (body mass and the 41
+// anthropometric inputs of the modified Hanavan-Kwon model,
+// ../shared/docs/body-model.md section 2), the topology, the rest skeleton
+// and the mass model. World convention: Z up, the character faces +Y in its
+// rest pose, +X is its right (docs/conventions.md).
+#include <array>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "pdtrack/model.hpp"
+
+namespace pdtrack {
+
+inline constexpr int anthropometric_input_count = 41;
+
+struct Subject {
+  std::string name;
+  double mass_kg = 0.0;
+  // P1..P41 of the model, in centimetres, stored at index k - 1.
+  std::array<double, anthropometric_input_count> inputs_cm{};
+
+  double P(int k) const { return inputs_cm[static_cast<size_t>(k - 1)]; }  // 1-based, centimetres
+  double P_m(int k) const { return 0.01 * P(k); }                          // 1-based, metres
+};
+
+// The JSON subject file format (data/subject_default.json):
+// {"name": "...", "mass_kg": 80, "inputs_cm": [41 numbers]}.
+// Errors name the source, the field and what was expected (std::runtime_error).
+Subject parse_subject(std::string_view json_text, std::string_view source_name);
+Subject load_subject(const std::filesystem::path& path);
+
+// The project's default subject (the same numbers as data/subject_default.json,
+// compiled in so that the library needs no data files to build a model).
+Subject default_subject();
+
+// Regular numbering: every parent precedes its children.
+enum HumanBody : int {
+  pelvis = 0,
+  abdomen,
+  thorax,
+  head,
+  left_clavicle,
+  left_upper_arm,
+  left_forearm,
+  left_hand,
+  right_clavicle,
+  right_upper_arm,
+  right_forearm,
+  right_hand,
+  left_thigh,
+  left_shank,
+  left_foot,
+  right_thigh,
+  right_shank,
+  right_foot,
+};
+inline constexpr int human_body_count = 18;
+
+std::string_view human_body_name(int body);
+int human_body_parent(int body);
+
+// The joint layout of a human in its rest pose, in the world frame: where each
+// body's joint is, how its frame is oriented (+z along its bone) and its
+// segment length. From the subject (default_skeleton) or from a motion clip's
+// skeleton (retargeting).
+struct Skeleton {
+  std::array<Vec3, human_body_count> rest_origin_world_m{};
+  std::array<Quat, human_body_count> rest_world_from_body{};
+  std::array<double, human_body_count> length_m{};  // d_i; a leaf's own segment length
+};
+
+// Standing anatomical pose (arms at the sides, feet flat), from the subject's lengths.
+Skeleton default_skeleton(const Subject& subject);
+
+// Segment masses (kg) from the regressions of the modified model, normalised
+// to the subject's body mass; the upper trunk is split into the thorax and the
+// two clavicles by the volume of the cylinder's lateral caps (docs/body-model.md).
+std::array<double, human_body_count> segment_masses_kg(const Subject& subject);
+
+// The model: geometry from `skeleton`, every kinematic dimension (joint
+// offsets, segment lengths, the solids' axial lengths) multiplied by `scale`;
+// masses from the subject, unchanged by `scale` (docs/body-model.md).
+Model build_human_model(const Subject& subject, const Skeleton& skeleton, double scale = 1.0,
+                        Vec3 gravity_world_m_s2 = standard_gravity_world());
+
+// The rest pose of a model built from `skeleton` as a State (root at the
+// skeleton's pelvis, scaled), at rest.
+struct State;
+State rest_state(const Model& model, const Skeleton& skeleton, double scale = 1.0);
+
+}  // namespace pdtrack

@@ -1,0 +1,127 @@
+#pragma once
+// Everything a tracker is configured with, in one place:
+//  - TrackedMotionOptions: fixed when the motion is prepared (the models, the
+//    trajectory's differences), shared by every tracker of that motion;
+//  - TrackerSettings: live, changed at any tick without a reset (the error
+//    method, its options, the gains, the limits);
+//  - TrackerOptions: both, for the tracker that prepares its own motion.
+// The runner and the sandbox embed these structs rather than mirroring their
+// fields (docs/conventions.md).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pdtrack/model.hpp"
+
+namespace pdtrack {
+
+// ---- The state-error methods (paper sec. 3; docs/methods.md) ----
+
+enum class ErrorMethod {
+  local,                // eq. (3)
+  world,                // eq. (4), generalised to an accumulated error from a reference frame
+  linear_compensation,  // eq. (6)-(10)
+};
+
+// The reference frame l of the accumulated (World Space) error (sec. 3.2).
+enum class ReferenceFrame {
+  world,  // l = 0: the paper's World Space Error
+  root,   // l = 1: egocentric, as Dynamo [WJM06] used
+};
+
+struct ErrorSettings {
+  ErrorMethod method = ErrorMethod::local;
+  double beta = 1.0;  // Linear Compensation weight in [0, 1] (eq. 9); scales the angle and the eq. (10) term
+  ReferenceFrame reference = ReferenceFrame::world;  // of the World (accumulated) method; Linear Compensation is world-referenced as printed
+};
+
+std::string_view to_string(ErrorMethod method);
+std::string_view to_string(ReferenceFrame frame);
+// Parses "local", "world", "lincomp" (or "linear_compensation"); throws std::invalid_argument.
+ErrorMethod parse_error_method(std::string_view name);
+ReferenceFrame parse_reference_frame(std::string_view name);
+
+// ---- The PD gains of eq. (11)-(12) ----
+
+struct Gains {
+  double kp = 200.0;               // 1/s^2, eq. (12)
+  double kv = 28.284271247461902;  // 1/s, 2 sqrt(kp): critically damped
+  // Optional per-body overrides (body_count entries each; empty = none; a
+  // negative entry means "use the default").
+  std::vector<double> kp_per_body, kv_per_body;
+
+  static Gains critically_damped(double kp);
+  double kp_of(int body) const;
+  double kv_of(int body) const;
+};
+
+// ---- How the measured and the desired velocities are formed ----
+
+enum class VelocitySource {
+  // The paper's (sec. 4.1): first-order backward differences of the measured
+  // transforms over one tick (joint velocities from the joint rotations,
+  // world velocities from the world transforms). The default (docs/methods.md).
+  backward_difference,
+  // The simulator's own generalised velocities (exact in reduced coordinates).
+  simulator,
+};
+
+enum class Differences {
+  // The paper's eq. (13): first-order forward differences, thetadot_n = (theta_{n+1} - theta_n) / h,
+  // thetaddot_n = (theta_{n+2} - 2 theta_{n+1} + theta_n) / h^2.
+  paper,
+  // Aligned with a semi-implicit Euler step (v_{n+1} = v_n + a_n h; q_{n+1} = q_n (+) v_{n+1} h):
+  // thetadot_n = (theta_n - theta_{n-1}) / h, thetaddot_n = (thetadot_{n+1} - thetadot_n) / h.
+  // An exact model then tracks exactly (docs/methods.md).
+  aligned,
+};
+
+std::string_view to_string(VelocitySource source);  // "backward_difference", "simulator"
+std::string_view to_string(Differences differences);  // "paper", "aligned"
+VelocitySource parse_velocity_source(std::string_view name);
+Differences parse_differences(std::string_view name);
+
+// ---- Build time: what a TrackedMotion is made with ----
+
+struct TrackedMotionOptions {
+  double scale = 1.0;  // the simulated model's kinematic dimensions (paper: 1.0 and 1.1)
+  Differences differences = Differences::paper;
+  double model_error_fraction = 0.0;  // the controller's masses/inertias off by +-fraction
+  std::uint64_t model_error_seed = 1;
+  // The models' gravity: it must be the world's (a Tracker refuses a
+  // mismatch; the Tracker that prepares its own motion takes the world's).
+  Vec3 gravity_world_m_s2 = standard_gravity_world();
+};
+
+// ---- Live: a tracker's settings, changed at any tick ----
+
+struct TrackerSettings {
+  ErrorSettings error;
+  Gains gains;
+  VelocitySource velocity = VelocitySource::backward_difference;
+  // Restart at the first frame after the last; else, once the last frame
+  // is reached, hold its pose at rest (zero velocity and acceleration).
+  bool loop = false;
+  // Per-joint torque limit (N m; the root's force in N): 0 = off (default).
+  // A joint's torque vector (and the root's moment and force, each) is held
+  // to this magnitude as a saturated actuator; the other joints' torques
+  // account for the motion that leaves (dynamics/torque_limit.hpp,
+  // docs/reliability.md).
+  double torque_limit = 0.0;
+  // Per-body overrides of torque_limit (body_count entries; empty = none; a
+  // negative entry means "use torque_limit", 0 = no limit on that body).
+  std::vector<double> torque_limit_per_body;
+};
+
+// ---- Both, for a tracker that prepares its own motion ----
+
+struct TrackerOptions {
+  TrackedMotionOptions motion;
+  TrackerSettings settings;
+  // Where the divergence guard's log lines go; empty: stderr ("pdtrack: ...").
+  std::function<void(const std::string& line)> log;
+};
+
+}  // namespace pdtrack

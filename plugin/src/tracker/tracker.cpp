@@ -1,0 +1,268 @@
+#include "pdtrack/tracker.hpp"
+
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "control/controller.hpp"
+#include "control/measurement.hpp"
+#include "control/trajectory.hpp"
+#include "dynamics/torque_limit.hpp"
+#include "tracker/tracker_guard.hpp"
+#include "tracker/tracker_guard_limits.hpp"
+
+namespace pdtrack {
+namespace {
+
+using Limits = TrackerGuardLimits;
+using guard::check_state;
+using guard::check_world;
+using guard::describe;
+using guard::first_bad_value;
+
+// The log is rate-limited: the first few events, then at most one line a second of simulated time.
+constexpr int log_every_event_first = 20;
+constexpr long long log_interval_ticks = 100;
+
+std::string vec_text(const Vec3& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%g, %g, %g)", v.x, v.y, v.z);
+  return text;
+}
+
+Vec3 world_gravity(const btMultiBodyDynamicsWorld& world) {
+  const btVector3 g = world.getGravity();
+  return Vec3(g.x(), g.y(), g.z());
+}
+
+// The options' motion, with the world's gravity: the one source of it.
+std::shared_ptr<const TrackedMotion> prepare_for(const btMultiBodyDynamicsWorld& world,
+                                                 const RetargetedMotion& motion, TrackedMotionOptions options) {
+  options.gravity_world_m_s2 = world_gravity(world);
+  return prepare_motion(motion, options);
+}
+
+}  // namespace
+
+// The controller's buffers, sized once for the models.
+struct Tracker::Scratch {
+  ControllerWorkspace controller;
+  State simulated;
+  Measurement measured, previous;
+  std::vector<double> tau;
+  std::vector<CompensationTarget> compensation;
+  State held;  // the guard's hold target
+  std::vector<double> zero_acceleration;
+  std::vector<BodyVelocity> zero_velocities;
+  std::unique_ptr<TorqueLimitWorkspace> limit;  // made when a limit is first set
+
+  explicit Scratch(const TrackedMotion& m)
+      : controller(m.controller_model()),
+        simulated(State::zero(m.simulated_model())),
+        measured(m.simulated_model()),
+        previous(m.simulated_model()),
+        tau(static_cast<size_t>(m.simulated_model().dof()), 0.0),
+        compensation(static_cast<size_t>(m.simulated_model().body_count())),
+        held(State::zero(m.trajectory_model())),
+        zero_acceleration(static_cast<size_t>(m.trajectory_model().dof()), 0.0),
+        zero_velocities(static_cast<size_t>(m.trajectory_model().body_count())) {}
+};
+
+Tracker::Tracker(PhysicsWorld& world, const RetargetedMotion& motion, TrackerOptions options)
+    : Tracker(world.bullet(), world.pre_tick(), world.tick_s(), motion, std::move(options)) {}
+
+Tracker::Tracker(PhysicsWorld& world, std::shared_ptr<const TrackedMotion> motion, TrackerSettings settings,
+                 std::function<void(const std::string&)> log)
+    : Tracker(world.bullet(), world.pre_tick(), world.tick_s(), std::move(motion), std::move(settings),
+              std::move(log)) {}
+
+Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s, const RetargetedMotion& motion,
+                 TrackerOptions options)
+    : Tracker(world, hub, tick_s, prepare_for(world, motion, options.motion), std::move(options.settings),
+              std::move(options.log)) {}
+
+Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s,
+                 std::shared_ptr<const TrackedMotion> motion, TrackerSettings settings,
+                 std::function<void(const std::string&)> log)
+    : world_(world), hub_(hub), log_(std::move(log)), motion_(std::move(motion)) {
+  if (!motion_) throw std::invalid_argument("tracker: no motion (a null TrackedMotion)");
+  if (std::abs(motion_->rate_hz() * tick_s - 1.0) > 1e-9)
+    throw std::invalid_argument("tracker: the motion's rate (" + std::to_string(motion_->rate_hz()) +
+                                " Hz) differs from the physics tick (" + std::to_string(1.0 / tick_s) + " Hz)");
+  const Vec3 g_world = world_gravity(world_), g_model = motion_->simulated_model().gravity_world();
+  if (g_world != g_model)
+    throw std::invalid_argument("tracker: the world's gravity " + vec_text(g_world) +
+                                " m/s^2 differs from the TrackedMotion's " + vec_text(g_model) +
+                                ": prepare the motion with TrackedMotionOptions::gravity_world_m_s2 = the world's");
+  set_settings(std::move(settings));  // makes the scratch
+  character_ = std::make_unique<BulletCharacter>(motion_->simulated_model());
+  character_->add_to(world_);
+  restart(0);
+  // Two callbacks: the forces are reset to gravity before any callback adds
+  // to them (pre_tick_hub.hpp), then the torques are applied.
+  clear_handle_ = hub_.add([this](double) { character_->begin_tick(); }, TickPhase::clear_forces);
+  hub_handle_ = hub_.add([this](double step_s) { pre_tick(step_s); });
+}
+
+Tracker::~Tracker() {
+  hub_.remove(clear_handle_);
+  hub_.remove(hub_handle_);
+  character_->remove_from(world_);
+}
+
+TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
+  const auto bodies = static_cast<size_t>(model.body_count());
+  if (!(s.error.beta >= 0.0 && s.error.beta <= 1.0)) throw std::invalid_argument("tracker: beta must be in [0, 1]");
+  if (!(s.torque_limit >= 0.0)) throw std::invalid_argument("tracker: torque_limit must be >= 0 (0 = off)");
+  auto sized = [bodies](const std::vector<double>& v, const char* what) {
+    if (!v.empty() && v.size() != bodies)
+      throw std::invalid_argument(std::string("tracker: ") + what + " has " + std::to_string(v.size()) +
+                                  " entries, expected none or one per body (" + std::to_string(bodies) + ")");
+  };
+  sized(s.torque_limit_per_body, "torque_limit_per_body");
+  sized(s.gains.kp_per_body, "gains.kp_per_body");
+  sized(s.gains.kv_per_body, "gains.kv_per_body");
+  return s;
+}
+
+void Tracker::set_settings(TrackerSettings settings) {
+  settings_ = checked(std::move(settings), motion_->simulated_model());
+  if (!scratch_) scratch_ = std::make_unique<Scratch>(*motion_);
+  const TorqueLimits limits{settings_.torque_limit, settings_.torque_limit_per_body};
+  if (limits.any() && !scratch_->limit)
+    scratch_->limit = std::make_unique<TorqueLimitWorkspace>(motion_->controller_model());
+}
+
+void Tracker::set_beta(double beta) {
+  TrackerSettings s = settings_;
+  s.error.beta = beta;
+  set_settings(std::move(s));
+}
+
+void Tracker::set_gains(Gains gains) {
+  TrackerSettings s = settings_;
+  s.gains = std::move(gains);
+  set_settings(std::move(s));
+}
+
+const Measurement& Tracker::last_measurement() const { return scratch_->measured; }
+std::span<const double> Tracker::last_torques() const { return scratch_->tau; }
+std::span<const CompensationTarget> Tracker::compensation() const { return scratch_->compensation; }
+
+void Tracker::restart(int frame) {
+  frame_ = std::clamp(frame, 0, motion_->frame_count() - 1);
+  const int valid = motion_->nearest_valid_frame(frame_);  // >= 0: TrackedMotion checked
+  character_->set_state(trajectory().state(valid));
+  last_valid_frame_ = valid;
+  has_previous_ = false;
+}
+
+void Tracker::report(const std::string& what, const char* recovery) {
+  ++status_.divergence_events;
+  status_.last_event_tick = status_.ticks;
+  char head[96];
+  std::snprintf(head, sizeof head, "tick %lld, frame %d: ", status_.ticks, frame_);
+  status_.last_event = head + what + "; " + recovery;
+  if (status_.divergence_events > log_every_event_first && status_.ticks - last_logged_tick_ < log_interval_ticks) {
+    ++suppressed_log_lines_;
+    return;
+  }
+  std::string line = "tracker: " + status_.last_event;
+  if (suppressed_log_lines_ > 0)
+    line += " (" + std::to_string(suppressed_log_lines_) + " more events since the last line)";
+  suppressed_log_lines_ = 0;
+  last_logged_tick_ = status_.ticks;
+  if (log_) log_(line);
+  else std::fprintf(stderr, "pdtrack: %s\n", line.c_str());
+}
+
+// The last valid desired pose with zero velocity and acceleration: a still target.
+void Tracker::hold_target(int frame) {
+  if (held_frame_ == frame) return;
+  const State& s = trajectory().state(frame);
+  State& held = scratch_->held;
+  held.root_position_world_m = s.root_position_world_m;
+  held.rotation = s.rotation;
+  std::fill(held.velocity.begin(), held.velocity.end(), 0.0);
+  held_frame_ = frame;
+}
+
+void Tracker::pre_tick(double step_s) {
+  ++status_.ticks;
+  Scratch& w = *scratch_;
+  const Trajectory& trajectory = motion_->trajectory();
+  const int last = trajectory.frame_count() - 1;
+  if (frame_ >= last && settings_.loop) restart(0);
+  const int n = std::min(frame_, last);
+
+  // 1. The target. A corrupt frame is never tracked, nor reset to (the
+  // TrackedMotion checked every frame once). Once a non-looping clip has
+  // reached its last frame the motion has ended: its pose is held at rest,
+  // since that frame's velocity and acceleration would have the character
+  // strain after a pose that no longer moves.
+  TrajectorySample desired = trajectory.sample(n);
+  const bool valid = motion_->frame_valid(n);
+  if (valid) last_valid_frame_ = n;
+  if (!valid || finished()) {
+    hold_target(last_valid_frame_);
+    desired = TrajectorySample{&w.held, w.zero_acceleration, trajectory.sample(last_valid_frame_).poses,
+                               w.zero_velocities};
+  }
+  if (!valid) {
+    ++status_.held_targets;
+    report(motion_->frame_problem(n),
+           ("holding the target of frame " + std::to_string(last_valid_frame_) + ", at rest").c_str());
+  }
+  last_tracked_frame_ = last_valid_frame_;
+
+  // 2. The measured state (Bullet's, after whatever the last step and the game did).
+  character_->read_state(w.simulated);
+  std::string bad = check_state("state", w.simulated);
+  if (bad.empty()) {
+    std::swap(w.measured, w.previous);
+    measure(simulated_model(), w.simulated, settings_.velocity, has_previous_ ? &w.previous : nullptr, step_s,
+            w.measured);
+    // The measured configuration is the one just checked (measure copies
+    // it); only its velocity, by differences, and the world poses are new.
+    const std::span<const double> v = w.measured.state.velocity;
+    if (const long long k = first_bad_value(v, Limits::velocity); k >= 0)
+      bad = describe("measured velocity", k, v[static_cast<size_t>(k)]);
+    if (bad.empty()) bad = check_world("measured", w.measured.poses, w.measured.velocities);
+  }
+
+  // 3. The torques, then the torque limit's hybrid solve (checked like them).
+  if (bad.empty()) {
+    tracking_torques(controller_model(), trajectory, desired, w.measured, settings_.error, settings_.gains,
+                     w.controller, w.tau, w.compensation);
+    long long k = first_bad_value(w.tau, Limits::torque);
+    if (k >= 0) {
+      bad = describe("torque", k, w.tau[static_cast<size_t>(k)]);
+    } else if (w.limit) {
+      const TorqueLimits limits{settings_.torque_limit, settings_.torque_limit_per_body};
+      if (limit_torques(controller_model(), w.measured.state, w.controller.commanded_acceleration(), limits, *w.limit,
+                        w.tau))
+        ++status_.torque_limited_ticks;
+      if ((k = first_bad_value(w.tau, Limits::torque)) >= 0)
+        bad = describe("limited torque", k, w.tau[static_cast<size_t>(k)]);
+    }
+  }
+
+  if (!bad.empty()) {
+    // Never feed a non-finite value to Bullet: put the character back on the
+    // (valid) desired motion and apply no torque this tick (gravity only).
+    std::fill(w.tau.begin(), w.tau.end(), 0.0);
+    character_->set_state(*desired.state);
+    has_previous_ = false;
+    ++status_.resets;
+    report(bad, "character reset to the desired pose");
+  } else {
+    character_->add_generalized_forces(w.tau);
+    has_previous_ = true;
+  }
+  if (frame_ < last || settings_.loop) ++frame_;
+}
+
+}  // namespace pdtrack
