@@ -1,8 +1,8 @@
 #include "evaluation.hpp"
 
-#include <algorithm>
 #include <atomic>
-#include <thread>
+
+#include "parallel.hpp"
 
 namespace pdtrack::cli {
 
@@ -77,19 +77,12 @@ std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig
     for (ErrorMethod m : c.methods)
       for (size_t k = 0; k < clips.size(); ++k) jobs.push_back({k, m, &prepared[s * clips.size() + k]});
   std::vector<Run> runs(jobs.size());
-  std::atomic<size_t> next{0}, done{0};
-  auto worker = [&] {
-    for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
-      runs[j] = simulate(*jobs[j].motion, jobs[j].clip, jobs[j].method, c);
-      const size_t d = done.fetch_add(1) + 1;
-      if (progress) progress(d, jobs.size());
-    }
-  };
-  const int n = std::max(1, std::min<int>(c.threads, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  std::atomic<size_t> done{0};
+  parallel_for(jobs.size(), c.threads, [&](size_t j) {
+    runs[j] = simulate(*jobs[j].motion, jobs[j].clip, jobs[j].method, c);
+    const size_t d = done.fetch_add(1) + 1;
+    if (progress) progress(d, jobs.size());
+  });
   return runs;
 }
 

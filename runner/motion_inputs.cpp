@@ -22,7 +22,7 @@ std::vector<std::string> split_commas(const std::string& s) {
 std::vector<ErrorMethod> parse_methods(const std::string& text) {
   std::vector<ErrorMethod> methods;
   for (const auto& m : split_commas(text)) methods.push_back(parse_error_method(m));
-  if (methods.empty()) throw std::invalid_argument("--methods: expected local, world and/or lincomp");
+  if (methods.empty()) throw std::invalid_argument("expected local, world and/or lincomp");
   return methods;
 }
 

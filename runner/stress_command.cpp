@@ -6,8 +6,9 @@
 //   pdtrack stress --soak 60 CLIP      one character looping CLIP for 60 minutes
 //                                      of simulated time: error and memory per minute
 //
-// Self-contained on purpose (only the library and CLI11): a tool for games'
-// QA as much as for the docs.
+// It takes eval's options (run_options.hpp): the same clips, methods, tracker
+// settings and rate; at --speed S the clips are resampled at rate / S and
+// played at the rate.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -26,19 +27,21 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "output_files.hpp"
-#include "pdtrack/tracker.hpp"
 #include "control/tracking_metrics.hpp"
-#include "math/rotation.hpp"
 #include "control/trajectory.hpp"
+#include "math/rotation.hpp"
+#include "output_files.hpp"
+#include "parallel.hpp"
+#include "pdtrack/tracker.hpp"
+#include "report.hpp"
+#include "run_options.hpp"
 
 namespace pdtrack::cli {
 namespace {
 namespace fs = std::filesystem;
 
 struct Options {
-  std::vector<std::string> inputs;
-  std::string methods = "local,world,lincomp";
+  RunOptions run;  // eval's: the clips, the methods, the tracker's settings, one scale, the rate, the threads
   double speed = 2.0;
   double push_n = 500.0, push_s = 0.1, push_at = 0.5;
   std::string push_body = "thorax";
@@ -49,53 +52,39 @@ struct Options {
   double tail_s = 1.0;  // the clip's last frame held still this long after its end, for recoveries
   double soak_minutes = 0.0;
   std::string json_file, markdown_file;
-  bool force = false;
-  int threads = 0;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+// What every run of a stress test is made with, from the options.
+struct Setup {
+  EvaluationConfig config;  // one scale
+  double rate_hz = 100.0;   // the physics tick rate, which the clips are played at
+  int push_body = 0;
+  std::vector<Clip> clips;  // resampled at rate_hz / speed, played at rate_hz
 
-std::vector<fs::path> expand(const std::vector<std::string>& inputs) {
-  std::vector<fs::path> files;
-  for (const auto& in : inputs) {
-    const fs::path p(in);
-    if (fs::is_directory(p)) {
-      std::vector<fs::path> found;
-      for (const auto& e : fs::directory_iterator(p))
-        if (e.is_regular_file() && (e.path().extension() == ".bvh" || e.path().extension() == ".txt")) found.push_back(e.path());
-      std::sort(found.begin(), found.end());
-      files.insert(files.end(), found.begin(), found.end());
-    } else {
-      files.push_back(p);
-    }
+  int ticks(double seconds) const { return static_cast<int>(std::lround(seconds * rate_hz)); }
+  TrackerOptions tracker_options(ErrorMethod method) const {
+    return {motion_options(config.scales.front(), config), run_settings(method, config), {}};
   }
-  if (files.empty()) throw std::invalid_argument("stress: no clips given (files or folders of .bvh/.txt)");
-  return files;
-}
+};
 
-// The clip at `speed` x: resampled at 100 / speed Hz, played at 100 Hz.
-RetargetedMotion load_fast(const fs::path& file, double speed, double max_seconds) {
-  MotionOptions o;
-  o.rate_hz = 100.0 / speed;
-  // As `pdtrack eval`: skip a BVH converter's T-pose and its ramp (0.1 s).
-  if (file.extension() == ".bvh") o.start_s = 0.1;
-  RetargetedMotion m = load_motion(file, o);
-  m.rate_hz = 100.0;
-  if (max_seconds > 0 && m.frames.size() > static_cast<size_t>(max_seconds * 100) + 1)
-    m.frames.resize(static_cast<size_t>(max_seconds * 100) + 1);
-  return m;
-}
-
-int body_index(const std::string& name) {
-  for (int b = 0; b < human_body_count; ++b)
-    if (human_body_name(b) == name) return b;
-  throw std::invalid_argument("stress: unknown body '" + name + "'");
+// The clips at `speed` x: resampled at rate / speed Hz, played at the rate;
+// with max_seconds > 0, only that much of each (sped-up) clip.
+Setup make_setup(const Options& o, double speed, double max_seconds) {
+  Setup s;
+  s.config = evaluation_config(o.run);
+  if (s.config.scales.size() != 1) throw std::invalid_argument("--scales: stress runs one scale");
+  s.rate_hz = o.run.rate_hz;
+  s.push_body = human_body_index(o.push_body);
+  if (s.push_body < 0) throw std::invalid_argument("--push-body: unknown body '" + o.push_body + "'");
+  InputOptions in = input_options(o.run);
+  in.motion.rate_hz = s.rate_hz / speed;
+  s.clips = load_clips(expand_inputs(o.run.inputs), in);
+  for (Clip& c : s.clips) {
+    c.motion.rate_hz = s.rate_hz;
+    const auto keep = static_cast<size_t>(max_seconds * s.rate_hz) + 1;
+    if (max_seconds > 0 && c.motion.frames.size() > keep) c.motion.frames.resize(keep);
+  }
+  return s;
 }
 
 // ---------------------------------------------------------------- garbage
@@ -168,9 +157,10 @@ struct Trace {
 bool finite(double v) { return std::isfinite(v); }
 
 // `clean` is the clip followed by its last frame held still (tail_s); the
-// push and the garbage go into its first `clip_frames` frames.
+// push and the garbage go into its first `clip_frames` frames. Errors are
+// measured against `clean_desired` (desired_poses of `clean`).
 Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod method, Disturbance d, const Options& o,
-               std::uint64_t clip_seed, const std::vector<BodyPose>* clean_desired) {
+               const Setup& setup, std::uint64_t clip_seed, const std::vector<BodyPose>& clean_desired) {
   RetargetedMotion motion = clean;
   Trace t;
   if (d.garbage) {
@@ -178,19 +168,18 @@ Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod metho
     t.garbage = add_garbage(motion, o.garbage, clip_seed);
     motion.frames.insert(motion.frames.end(), clean.frames.begin() + clip_frames, clean.frames.end());
   }
-  PhysicsWorld world;
-  TrackerOptions options;
-  options.settings.error.method = method;
+  TrackerOptions options = setup.tracker_options(method);
   options.log = [&t](const std::string& line) {
     if (t.log.size() < 40) t.log.push_back(line);
   };
+  PhysicsWorld world(1.0 / setup.rate_hz, options.motion.gravity_world_m_s2);
   Tracker tracker(world, motion, options);
   const int bodies = tracker.simulated_model().body_count();
   t.ticks = tracker.trajectory().frame_count() - 1;
-  const int push_body = body_index(o.push_body);
+  const int push_body = setup.push_body;
   if (d.push) {
     t.push_from = static_cast<int>(std::lround(o.push_at * (clip_frames - 1)));
-    t.push_to = t.push_from + static_cast<int>(std::lround(o.push_s * 100.0));
+    t.push_to = t.push_from + setup.ticks(o.push_s);
   }
   // The push: registered after the tracker, so that it is added after the
   // tracker's begin_tick() and acts in that step.
@@ -217,10 +206,8 @@ Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod metho
     for (double v : tracker.last_torques()) t.nonfinite += !finite(v);
     const std::span<BodyPose> actual(t.actual.data() + static_cast<size_t>(tick * bodies), static_cast<size_t>(bodies));
     tracker.read_poses(actual);
-    const std::span<const BodyPose> desired =
-        clean_desired ? std::span<const BodyPose>(clean_desired->data() + static_cast<size_t>(tick * bodies),
-                                                  static_cast<size_t>(bodies))
-                      : tracker.trajectory().sample(tracker.frame()).poses;
+    const std::span<const BodyPose> desired(clean_desired.data() + static_cast<size_t>(tick * bodies),
+                                            static_cast<size_t>(bodies));
     body_errors(desired, actual, ang, lin);
     t.max_angular_deg[static_cast<size_t>(tick)] = *std::max_element(ang.begin(), ang.end());
     t.max_linear_cm[static_cast<size_t>(tick)] = *std::max_element(lin.begin(), lin.end());
@@ -231,15 +218,14 @@ Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod metho
 }
 
 // The clean desired poses per tick (what a disturbed run is measured against).
-std::vector<BodyPose> desired_poses(const RetargetedMotion& clean) {
-  PhysicsWorld world;
-  TrackerOptions options;
-  Tracker tracker(world, clean, options);
-  const auto bodies = static_cast<size_t>(tracker.simulated_model().body_count());
-  const int ticks = tracker.trajectory().frame_count() - 1;
+std::vector<BodyPose> desired_poses(const RetargetedMotion& clean, const Setup& setup) {
+  const auto motion = prepare_motion(clean, setup.tracker_options(ErrorMethod::local).motion);
+  const Trajectory& trajectory = motion->trajectory();
+  const auto bodies = static_cast<size_t>(motion->trajectory_model().body_count());
+  const int ticks = trajectory.frame_count() - 1;
   std::vector<BodyPose> out(static_cast<size_t>(ticks) * bodies);
   for (int k = 0; k < ticks; ++k) {
-    const auto p = tracker.trajectory().sample(k + 1).poses;
+    const auto p = trajectory.sample(k + 1).poses;
     std::copy(p.begin(), p.end(), out.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(k) * bodies));
   }
   return out;
@@ -275,10 +261,10 @@ struct Recovery {
 // run, and staying so for recover_hold_s. An interval whose recovery meets the
 // next disturbance first is "cut short"; one that does not recover by the end
 // of the run (tail_s past the clip's end) did "not recover".
-Recovery recovery(const Trace& base, const Trace& t, const Options& o, int bodies) {
+Recovery recovery(const Trace& base, const Trace& t, const Options& o, const Setup& setup, int bodies) {
   Recovery r;
   const auto iv = intervals(t);
-  const int hold = static_cast<int>(std::lround(o.recover_hold_s * 100));
+  const int hold = setup.ticks(o.recover_hold_s);
   auto close = [&](int k) {
     for (int i = 0; i < bodies; ++i) {
       const auto u = static_cast<size_t>(k * bodies + i);
@@ -304,7 +290,7 @@ Recovery recovery(const Trace& base, const Trace& t, const Options& o, int bodie
     }
     if (calm >= hold || (back >= 0 && k >= end && calm > 0 && end == t.ticks)) {
       ++r.recovered;
-      r.worst_recovery_s = std::max(r.worst_recovery_s, (back - iv[j].to + 1) / 100.0);
+      r.worst_recovery_s = std::max(r.worst_recovery_s, (back - iv[j].to + 1) / setup.rate_hz);
     } else if (j + 1 < iv.size()) {
       ++r.cut_short;
     } else {
@@ -358,9 +344,14 @@ nlohmann::json to_json(const Row& r) {
   return j;
 }
 
-std::string markdown(const std::vector<Row>& rows, const Options& o) {
+std::string markdown(const std::vector<Row>& rows, const Options& o, const Setup& setup) {
   std::string out;
   char line[512];
+  const EvaluationConfig& c = setup.config;
+  std::snprintf(line, sizeof line, "Tracked at %g Hz: scale %g, kp = %g, kv = %.3f, beta = %g, %s differences.\n",
+                setup.rate_hz, c.scales.front(), c.settings.gains.kp, c.settings.gains.kv, c.settings.error.beta,
+                std::string(to_string(c.motion.differences)).c_str());
+  out += line;
   std::snprintf(line, sizeof line,
                 "Speed %gx; push %g N on the %s for %g s at %g of the clip; garbage %g%% of frames (seed %u); recovered = every "
                 "body within %g cm and %g deg of the undisturbed run for %g s (each clip is followed by its last frame "
@@ -384,59 +375,50 @@ std::string markdown(const std::vector<Row>& rows, const Options& o) {
 }
 
 int run_violent(const Options& o) {
-  std::vector<ErrorMethod> methods;
-  for (const auto& m : split(o.methods)) methods.push_back(parse_error_method(m));
-  const auto files = expand(o.inputs);
-  std::vector<RetargetedMotion> clips;
-  for (const auto& f : files) clips.push_back(load_fast(f, o.speed, o.max_seconds));
+  const Setup setup = make_setup(o, o.speed, o.max_seconds);
+  const std::vector<ErrorMethod>& methods = setup.config.methods;
   struct Job {
     size_t clip;
     ErrorMethod method;
   };
   std::vector<Job> jobs;
-  for (size_t c = 0; c < clips.size(); ++c)
+  for (size_t c = 0; c < setup.clips.size(); ++c)
     for (ErrorMethod m : methods) jobs.push_back({c, m});
   std::vector<std::vector<Row>> results(jobs.size());
-  std::atomic<size_t> next{0};
   std::atomic<long long> ticks{0};
-  auto worker = [&] {
-    for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
-      RetargetedMotion clip = clips[jobs[j].clip];
-      const int clip_frames = static_cast<int>(clip.frames.size());
-      const State last = clip.frames.back();
-      clip.frames.insert(clip.frames.end(), static_cast<size_t>(std::lround(o.tail_s * 100)), last);
-      const std::uint64_t clip_seed = o.seed * 1000003ull + jobs[j].clip;
-      const std::vector<BodyPose> clean = desired_poses(clip);
-      const Trace base = simulate(clip, clip_frames, jobs[j].method, {}, o, clip_seed, &clean);
-      ticks += base.ticks;
-      const int bodies = human_body_count;
-      const double base_ang = *std::max_element(base.max_angular_deg.begin(), base.max_angular_deg.end());
-      const double base_lin = *std::max_element(base.max_linear_cm.begin(), base.max_linear_cm.end());
-      for (Disturbance d : {Disturbance{true, false}, Disturbance{false, true}, Disturbance{true, true}}) {
-        const Trace t = simulate(clip, clip_frames, jobs[j].method, d, o, clip_seed, &clean);
-        ticks += t.ticks;
-        Row r{files[jobs[j].clip].filename().string(), jobs[j].method, d, t.ticks, base_ang, base_lin,
-              recovery(base, t, o, bodies), t.nonfinite + base.nonfinite, t.status, std::vector<int>(5, 0), t.garbage,
-              t.log};
-        for (const auto& g : t.garbage) ++r.garbage_counts[static_cast<size_t>(g.kind)];
-        results[j].push_back(r);
-      }
-    }
-  };
-  const int n = std::max(1, std::min<int>(o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                          static_cast<int>(jobs.size())));
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int k = 1; k < n; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  parallel_for(jobs.size(), setup.config.threads, [&](size_t j) {
+    RetargetedMotion clip = setup.clips[jobs[j].clip].motion;
+    const int clip_frames = static_cast<int>(clip.frames.size());
+    const State last = clip.frames.back();
+    clip.frames.insert(clip.frames.end(), static_cast<size_t>(setup.ticks(o.tail_s)), last);
+    const std::uint64_t clip_seed = o.seed * 1000003ull + jobs[j].clip;
+    const std::vector<BodyPose> clean = desired_poses(clip, setup);
+    const Trace base = simulate(clip, clip_frames, jobs[j].method, {}, o, setup, clip_seed, clean);
+    ticks += base.ticks;
+    const int bodies = human_body_count;
+    const double base_ang = *std::max_element(base.max_angular_deg.begin(), base.max_angular_deg.end());
+    const double base_lin = *std::max_element(base.max_linear_cm.begin(), base.max_linear_cm.end());
+    for (Disturbance d : {Disturbance{true, false}, Disturbance{false, true}, Disturbance{true, true}}) {
+      const Trace t = simulate(clip, clip_frames, jobs[j].method, d, o, setup, clip_seed, clean);
+      ticks += t.ticks;
+      Row r{setup.clips[jobs[j].clip].name, jobs[j].method, d, t.ticks, base_ang, base_lin,
+            recovery(base, t, o, setup, bodies), t.nonfinite + base.nonfinite, t.status, std::vector<int>(5, 0),
+            t.garbage, t.log};
+      for (const auto& g : t.garbage) ++r.garbage_counts[static_cast<size_t>(g.kind)];
+      results[j].push_back(r);
+    }
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int n = std::max(1, std::min<int>(setup.config.threads, static_cast<int>(jobs.size())));
 
   std::vector<Row> rows;
   for (const auto& r : results) rows.insert(rows.end(), r.begin(), r.end());
   long long nonfinite = 0;
   int push_failed = 0;
   nlohmann::json j;
+  j["config"] = config_json(setup.config);
+  j["rate_hz"] = setup.rate_hz;
   j["speed"] = o.speed;
   j["push"] = {{"newtons", o.push_n}, {"seconds", o.push_s}, {"body", o.push_body}, {"at_fraction", o.push_at}};
   j["garbage_fraction"] = o.garbage;
@@ -450,13 +432,13 @@ int run_violent(const Options& o) {
   }
   j["simulated_ticks"] = ticks.load();
   j["timing"] = {{"wall_s", wall}, {"threads", n}};
-  const std::string md = markdown(rows, o);
+  const std::string md = markdown(rows, o, setup);
   if (!o.json_file.empty()) write_text_file(o.json_file, j.dump(1) + "\n");
   if (!o.markdown_file.empty()) write_text_file(o.markdown_file, md);
   std::fputs(md.c_str(), stdout);
   std::printf("\n%zu clips x %zu methods x 3 disturbances, %lld ticks in %.1f s on %d threads; non-finite values: %lld; "
               "pushes not recovered: %d\n",
-              clips.size(), methods.size(), ticks.load(), wall, n, nonfinite, push_failed);
+              setup.clips.size(), methods.size(), ticks.load(), wall, n, nonfinite, push_failed);
   return nonfinite == 0 && push_failed == 0 ? 0 : 1;
 }
 
@@ -474,26 +456,21 @@ long long heap_in_use_bytes() {
   return static_cast<long long>(mi.uordblks + mi.hblkhd);
 }
 
+// The soak plays its one clip at its own speed, whole.
 int run_soak(const Options& o) {
-  const auto files = expand(o.inputs);
-  if (files.size() != 1) throw std::invalid_argument("stress --soak: give exactly one clip");
-  const std::vector<ErrorMethod> methods = [&] {
-    std::vector<ErrorMethod> v;
-    for (const auto& m : split(o.methods)) v.push_back(parse_error_method(m));
-    return v;
-  }();
-  if (methods.size() != 1) throw std::invalid_argument("stress --soak: give exactly one method (--methods)");
-  const RetargetedMotion motion = load_fast(files[0], 1.0, 0.0);
-  PhysicsWorld world;
-  TrackerOptions options;
-  options.settings.error.method = methods[0];
+  const Setup setup = make_setup(o, 1.0, 0.0);
+  if (setup.clips.size() != 1) throw std::invalid_argument("stress --soak: give exactly one clip");
+  if (setup.config.methods.size() != 1) throw std::invalid_argument("stress --soak: give exactly one method (--methods)");
+  const ErrorMethod method = setup.config.methods.front();
+  TrackerOptions options = setup.tracker_options(method);
   options.settings.loop = true;
-  Tracker tracker(world, motion, options);
+  PhysicsWorld world(1.0 / setup.rate_hz, options.motion.gravity_world_m_s2);
+  Tracker tracker(world, setup.clips.front().motion, options);
   const Model& model = tracker.simulated_model();
   const auto bodies = static_cast<size_t>(model.body_count());
   std::vector<BodyPose> actual(bodies);
   std::vector<double> ang(bodies), lin(bodies);
-  const long long per_minute = 6000;
+  const long long per_minute = setup.ticks(60.0);
   const auto minutes = static_cast<long long>(std::lround(o.soak_minutes));
   // Everything the loop keeps is allocated before it, so that what the
   // memory columns show is the tracker's (and Bullet's) own.
@@ -505,8 +482,8 @@ int run_soak(const Options& o) {
     double steps_per_s = 0;
   };
   std::vector<Minute> rows(static_cast<size_t>(minutes));
-  const std::string clip_name = files[0].filename().string();
-  const std::string method_name(to_string(methods[0]));
+  const std::string clip_name = setup.clips.front().name;
+  const std::string method_name(to_string(method));
   std::printf("Soak: %s, %s, looping (%d frames, %.2f s a loop), %lld minutes of simulated time\n\n", clip_name.c_str(),
               method_name.c_str(), tracker.trajectory().frame_count(), tracker.trajectory().duration_s(), minutes);
   std::printf("| minute | mean angular (deg) | max angular (deg) | mean linear (cm) | max linear (cm) | guard events | RSS (kB) | heap in use (B) | steps/s |\n");
@@ -543,6 +520,8 @@ int run_soak(const Options& o) {
   nlohmann::json j;
   j["clip"] = clip_name;
   j["method"] = method_name;
+  j["config"] = config_json(setup.config);
+  j["rate_hz"] = setup.rate_hz;
   j["clip_frames"] = tracker.trajectory().frame_count();
   j["minutes"] = nlohmann::json::array();
   for (size_t m = 0; m < rows.size(); ++m) {
@@ -573,9 +552,9 @@ int run_soak(const Options& o) {
 
 Action add_stress_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
+  o->run.scales = "1.0";
   CLI::App* sub = app.add_subcommand("stress", "Violent inputs (2x speed, a push, garbage frames) and soak runs (docs/reliability.md)");
-  sub->add_option("clips", o->inputs, "Motion files or folders (.bvh, .txt)")->required();
-  sub->add_option("--methods", o->methods, "Error methods, comma-separated (local, world, lincomp)");
+  add_run_options(*sub, o->run);
   sub->add_option("--speed", o->speed, "Playback speed")->check(CLI::Range(0.1, 10.0));
   sub->add_option("--push-newtons", o->push_n, "Push force (N, world +X)");
   sub->add_option("--push-seconds", o->push_s, "Push duration (s)")->check(CLI::Range(0.0, 10.0));
@@ -588,14 +567,15 @@ Action add_stress_command(CLI::App& app) {
   sub->add_option("--recover-deg", o->recover_deg, "... and this many degrees");
   sub->add_option("--recover-hold", o->recover_hold_s, "... for this long (s)");
   sub->add_option("--tail", o->tail_s, "Seconds of the clip's last frame, held still, after each clip")->check(CLI::Range(0.0, 60.0));
-  sub->add_option("--soak", o->soak_minutes, "Soak: loop the one clip for this many simulated minutes");
+  sub->add_option("--soak", o->soak_minutes, "Soak: loop the one clip for this many simulated minutes (at 1x, whole)");
   sub->add_option("--json", o->json_file, "Write the results as JSON");
   sub->add_option("--markdown", o->markdown_file, "Write the table as Markdown");
-  sub->add_flag("--force", o->force, "Overwrite existing output files");
-  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  return [o] {
-    if (!o->json_file.empty()) check_writable(o->json_file, o->force);
-    if (!o->markdown_file.empty()) check_writable(o->markdown_file, o->force);
+  return [o, sub] {
+    if (o->soak_minutes > 0)
+      for (const char* ignored : {"--speed", "--max-seconds", "--markdown"})
+        if (sub->count(ignored) > 0) throw std::invalid_argument(std::string(ignored) + ": not with --soak");
+    if (!o->json_file.empty()) check_writable(o->json_file, o->run.force);
+    if (!o->markdown_file.empty()) check_writable(o->markdown_file, o->run.force);
     return o->soak_minutes > 0 ? run_soak(*o) : run_violent(*o);
   };
 }

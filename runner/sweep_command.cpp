@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <thread>
 
 #include "commands.hpp"
 #include "evaluation.hpp"
@@ -12,17 +11,15 @@
 #include "output_files.hpp"
 #include "progress.hpp"
 #include "report.hpp"
+#include "run_options.hpp"
 
 namespace pdtrack::cli {
 namespace {
 
 struct Options {
-  std::vector<std::string> inputs;
-  std::string param = "scale", values, methods = "local,world,lincomp", start, end;
-  double scale = 1.0, beta = 1.0, kp = 200.0;
+  RunOptions run;  // eval's: the clips, the methods, the tracker's settings, one scale, the threads
+  std::string param = "scale", values;
   std::string json_file, csv_file;
-  bool force = false;
-  int threads = 0;
 };
 
 // "a,b,c" or "from:to:step" (inclusive, to within half a step).
@@ -32,33 +29,50 @@ std::vector<double> parse_values(const std::string& s) {
   if (c1 != std::string::npos) {
     const size_t c2 = s.find(':', c1 + 1);
     if (c2 == std::string::npos) throw std::invalid_argument("--values: expected from:to:step");
-    const double a = std::stod(s.substr(0, c1)), b = std::stod(s.substr(c1 + 1, c2 - c1 - 1)),
-                 step = std::stod(s.substr(c2 + 1));
+    const double a = parse_number(s.substr(0, c1), "--values"), b = parse_number(s.substr(c1 + 1, c2 - c1 - 1), "--values"),
+                 step = parse_number(s.substr(c2 + 1), "--values");
     if (!(step > 0) || b < a || (b - a) / step > 1000) throw std::invalid_argument("--values: bad range " + s);
     for (int k = 0; a + k * step <= b + 0.5 * step; ++k) v.push_back(a + k * step);
     return v;
   }
-  for (const auto& item : split_commas(s)) v.push_back(std::stod(item));
+  for (const auto& item : split_commas(s)) v.push_back(parse_number(item, "--values"));
   if (v.empty()) throw std::invalid_argument("--values: empty");
   return v;
 }
 
-int run(const Options& o) {
+// Every value checked as the swept parameter's option would be.
+void check_values(const std::string& param, const std::vector<double>& values) {
+  for (double v : values) {
+    if (param == "scale") check_scale(v, "--values");
+    if (param == "beta" && !(v >= 0 && v <= 1)) throw std::invalid_argument("--values: beta must be in [0, 1]");
+    if (param == "kp" && !(v > 0)) throw std::invalid_argument("--values: kp must be positive");
+  }
+}
+
+// The configuration at one value of the swept parameter.
+EvaluationConfig at_value(const EvaluationConfig& base, const std::string& param, double v) {
+  EvaluationConfig c = base;
+  if (param == "scale") c.scales = {v};
+  if (param == "beta") c.settings.error.beta = v;
+  if (param == "kp") c.settings.gains = Gains::critically_damped(v);
+  return c;
+}
+
+int run(const Options& o, const CLI::App& sub) {
   if (o.param != "scale" && o.param != "beta" && o.param != "kp")
     throw std::invalid_argument("--param: expected scale, beta or kp");
+  // The swept parameter's own option would be ignored: refuse it.
+  const std::string swept = o.param == "scale" ? "--scales" : "--" + o.param;
+  if (sub.count(swept) > 0)
+    throw std::invalid_argument(swept + ": not with --param " + o.param + " (its values come from --values)");
   const std::vector<double> values = parse_values(o.values);
-  EvaluationConfig base;
-  base.methods = parse_methods(o.methods);
-  base.scales = {o.scale};
-  base.settings.error.beta = o.beta;
-  base.settings.gains = Gains::critically_damped(o.kp);
-  base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  InputOptions in;
-  in.start = parse_time_point(o.start);
-  in.end = parse_time_point(o.end);
-  if (!o.json_file.empty()) check_writable(o.json_file, o.force);
-  if (!o.csv_file.empty()) check_writable(o.csv_file, o.force);
-  const std::vector<Clip> clips = load_clips(expand_inputs(o.inputs), in);
+  check_values(o.param, values);
+  const EvaluationConfig base = evaluation_config(o.run);
+  if (base.scales.size() != 1)
+    throw std::invalid_argument("--scales: sweep runs one scale (sweep the scale with --param scale)");
+  if (!o.json_file.empty()) check_writable(o.json_file, o.run.force);
+  if (!o.csv_file.empty()) check_writable(o.csv_file, o.run.force);
+  const std::vector<Clip> clips = load_run_clips(o.run);
 
   nlohmann::json points = nlohmann::json::array();
   std::string csv = "param,value,method,block,n,mean_angular_deg,mean_linear_cm,max_angular_deg,max_linear_cm\n";
@@ -66,17 +80,8 @@ int run(const Options& o) {
               o.param.c_str(), clips.size(), o.param.c_str());
   Progress bar("pdtrack sweep");
   for (size_t k = 0; k < values.size(); ++k) {
-    EvaluationConfig c = base;
     const double v = values[k];
-    if (o.param == "scale") c.scales = {v};
-    if (o.param == "beta") {
-      if (!(v >= 0 && v <= 1)) throw std::invalid_argument("--values: beta must be in [0, 1]");
-      c.settings.error.beta = v;
-    }
-    if (o.param == "kp") {
-      if (!(v > 0)) throw std::invalid_argument("--values: kp must be positive");
-      c.settings.gains = Gains::critically_damped(v);
-    }
+    const EvaluationConfig c = at_value(base, o.param, v);
     const auto aggs = aggregate(evaluate(clips, c), c);
     bar.update(k + 1, values.size());
     nlohmann::json results = nlohmann::json::array();
@@ -113,21 +118,14 @@ int run(const Options& o) {
 
 Action add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
+  o->run.scales = "1.0";
   CLI::App* sub = app.add_subcommand("sweep", "Measure the methods over a range of scale, beta or kp");
-  sub->add_option("motion", o->inputs, "Motion files or folders (default: the project's default motion)");
+  add_run_options(*sub, o->run);
   sub->add_option("--param", o->param, "The swept parameter: scale, beta or kp")->capture_default_str();
   sub->add_option("--values", o->values, "Values: a,b,c or from:to:step")->required();
-  sub->add_option("--methods", o->methods, "Comma-separated: local,world,lincomp")->capture_default_str();
-  sub->add_option("--scale", o->scale, "Scale when not swept")->capture_default_str();
-  sub->add_option("--beta", o->beta, "beta when not swept")->capture_default_str();
-  sub->add_option("--kp", o->kp, "kp when not swept")->capture_default_str();
-  sub->add_option("--start", o->start, "Trim: start (seconds, or frames with an f suffix)");
-  sub->add_option("--end", o->end, "Trim: end (seconds, or frames with an f suffix)");
   sub->add_option("--json", o->json_file, "Write the sweep as JSON");
   sub->add_option("--csv", o->csv_file, "Write the sweep as CSV");
-  sub->add_flag("--force", o->force, "Overwrite existing output files");
-  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
-  return [o] { return run(*o); };
+  return [o, sub] { return run(*o, *sub); };
 }
 
 }  // namespace pdtrack::cli

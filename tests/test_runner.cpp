@@ -154,7 +154,7 @@ TEST(Runner, ExrErrorMapsHoldTheSameNumbersAsTheCsv) {
 TEST(Runner, SweepOverBetaAtZeroGivesWorldExactly) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = scratch("sweep");
-  const Result r = run("sweep " + kick() + " --param beta --values 0,1 --methods world,lincomp --scale 1.1 --json " +
+  const Result r = run("sweep " + kick() + " --param beta --values 0,1 --methods world,lincomp --scales 1.1 --json " +
                        (dir / "s.json").string() + " --csv " + (dir / "s.csv").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = read_json(dir / "s.json");

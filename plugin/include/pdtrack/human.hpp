@@ -60,6 +60,8 @@ inline constexpr int human_body_count = 18;
 
 std::string_view human_body_name(int body);
 int human_body_parent(int body);
+// The body of that name ("left_hand"), or -1 when no body has it.
+int human_body_index(std::string_view name);
 
 // The joint layout of a human in its rest pose, in the world frame: where each
 // body's joint is, how its frame is oriented (+z along its bone) and its

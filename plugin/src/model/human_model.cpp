@@ -178,6 +178,11 @@ int axial_reference(int body) { return body == left_clavicle || body == right_cl
 
 std::string_view human_body_name(int body) { return names.at(static_cast<size_t>(body)); }
 int human_body_parent(int body) { return parents.at(static_cast<size_t>(body)); }
+int human_body_index(std::string_view name) {
+  for (int b = 0; b < human_body_count; ++b)
+    if (names[static_cast<size_t>(b)] == name) return b;
+  return -1;
+}
 
 Skeleton default_skeleton(const Subject& s) {
   Skeleton k;

@@ -1,0 +1,98 @@
+#include "run_options.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace pdtrack::cli {
+namespace {
+
+// The library's parse_* messages, prefixed with the option they came from.
+template <class Parse>
+auto parse_option(const std::string& option, Parse parse) {
+  try {
+    return parse();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(option + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void add_run_options(CLI::App& sub, RunOptions& o) {
+  sub.add_option("motion", o.inputs, "Motion files or folders (default: the project's default motion)");
+  sub.add_option("--methods", o.methods, "Comma-separated: local,world,lincomp")->capture_default_str();
+  sub.add_option("--scales", o.scales, "Comma-separated scale factors of the simulated model")->capture_default_str();
+  sub.add_option("--beta", o.beta, "Linear Compensation weight")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  sub.add_option("--kp", o.kp, "Proportional gain (kv = 2 sqrt(kp))")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--reference", o.reference, "World method's reference frame: world or root")->capture_default_str();
+  sub.add_option("--rate", o.rate_hz, "Simulation and resampling rate (Hz)")->check(CLI::Range(10.0, 10000.0))->capture_default_str();
+  sub.add_option("--differences", o.differences, "Desired-motion differences: paper (forward) or aligned")->capture_default_str();
+  sub.add_option("--velocity", o.velocity, "Measured velocities: backward_difference (the paper's) or simulator")->capture_default_str();
+  sub.add_option("--model-error", o.model_error_pct, "Controller's masses/inertias off by +-PCT per body (seeded)")
+      ->check(CLI::Range(0.0, 90.0));
+  sub.add_flag("--lowpass", o.lowpass, "Low-pass the capture at 6 Hz before resampling (the paper's processing)");
+  sub.add_option("--start", o.start, "Trim: start (seconds, or frames with an f suffix; BVH default 0.1 s)");
+  sub.add_option("--end", o.end, "Trim: end (seconds, or frames with an f suffix)");
+  sub.add_option("--map", o.map_file, "Skeleton map file (default: chosen by joint names)");
+  sub.add_option("--subject", o.subject_file, "Subject file for girths and widths (default: the built-in subject)");
+  sub.add_flag("--force", o.force, "Overwrite existing output files");
+  sub.add_option("--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
+}
+
+double parse_number(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(option + ": '" + text + "' is not a number");
+  return v;
+}
+
+double check_scale(double v, const std::string& option) {
+  if (!(v > 0.1 && v < 10)) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    throw std::invalid_argument(option + ": '" + text + "' is not a scale in (0.1, 10)");
+  }
+  return v;
+}
+
+int default_thread_count() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+EvaluationConfig evaluation_config(const RunOptions& o) {
+  EvaluationConfig c;
+  c.methods = parse_option("--methods", [&] { return parse_methods(o.methods); });
+  c.scales.clear();
+  for (const auto& s : split_commas(o.scales)) c.scales.push_back(check_scale(parse_number(s, "--scales"), "--scales"));
+  if (c.scales.empty()) throw std::invalid_argument("--scales: expected one or more scale factors");
+  c.settings.error.beta = o.beta;
+  c.settings.gains = Gains::critically_damped(o.kp);
+  c.settings.error.reference = parse_option("--reference", [&] { return parse_reference_frame(o.reference); });
+  c.settings.velocity = parse_option("--velocity", [&] { return parse_velocity_source(o.velocity); });
+  c.motion.differences = parse_option("--differences", [&] { return parse_differences(o.differences); });
+  c.motion.model_error_fraction = o.model_error_pct / 100.0;
+  c.threads = o.threads > 0 ? o.threads : default_thread_count();
+  input_options(o);  // the trim too is checked before any clip is loaded
+  return c;
+}
+
+InputOptions input_options(const RunOptions& o) {
+  InputOptions in;
+  in.motion.rate_hz = o.rate_hz;
+  in.motion.lowpass = o.lowpass;
+  in.motion.map_file = o.map_file;
+  in.motion.subject_file = o.subject_file;
+  in.start = parse_option("--start", [&] { return parse_time_point(o.start); });
+  in.end = parse_option("--end", [&] { return parse_time_point(o.end); });
+  return in;
+}
+
+std::vector<Clip> load_run_clips(const RunOptions& o) { return load_clips(expand_inputs(o.inputs), input_options(o)); }
+
+}  // namespace pdtrack::cli

@@ -1,0 +1,52 @@
+#pragma once
+// The options `pdtrack eval`, `sweep` and `stress` share: one block, one set
+// of defaults, one parser with one set of messages (docs/runner.md). Each
+// command adds its own options beside it (eval's outputs, sweep's --param,
+// stress's disturbances).
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "evaluation.hpp"
+#include "motion_inputs.hpp"
+
+namespace pdtrack::cli {
+
+struct RunOptions {
+  std::vector<std::string> inputs;  // motion files or folders; none: the project's default motion
+  std::string methods = "local,world,lincomp";
+  std::string scales = "1.0,1.1";
+  double beta = 1.0, kp = 200.0, rate_hz = 100.0, model_error_pct = 0.0;
+  std::string reference = "world", differences = "paper", velocity = "backward_difference";
+  std::string start, end;  // trim: seconds ("1.5", "1.5s") or source frames ("12f")
+  bool lowpass = false, force = false;
+  std::string map_file, subject_file;
+  int threads = 0;  // 0: every core (default_thread_count)
+};
+
+// Registers the block on `command`, with `options`' current values as the
+// defaults (a command may change a default first: sweep and stress run one
+// scale). The values land in `options` when the command line is parsed.
+void add_run_options(CLI::App& command, RunOptions& options);
+
+// The evaluation the options ask for, checked before anything is loaded:
+// throws std::invalid_argument naming the option ("--scales: ...").
+EvaluationConfig evaluation_config(const RunOptions& options);
+
+// How the clips are read (rate, low-pass, map, subject, trim).
+InputOptions input_options(const RunOptions& options);
+
+// Every clip the options name, loaded with input_options (the default
+// motion when none is named); throws on the first bad file, naming it.
+std::vector<Clip> load_run_clips(const RunOptions& options);
+
+// The worker threads when --threads is not given: every core.
+int default_thread_count();
+
+// "1.5" as a number, or std::invalid_argument "OPTION: 'TEXT' is not a number".
+double parse_number(const std::string& text, const std::string& option);
+
+// A simulated model's scale: in (0.1, 10), else std::invalid_argument naming `option`.
+double check_scale(double scale, const std::string& option);
+
+}  // namespace pdtrack::cli

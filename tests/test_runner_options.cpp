@@ -1,0 +1,156 @@
+// `pdtrack eval`, `sweep` and `stress` share one option block
+// (runner/run_options.hpp): the same options mean the same runs, and a bad
+// value is refused by each with the option's name and a non-zero exit.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_support.hpp"
+
+#ifdef PDTRACK_CLI
+namespace pdtrack {
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out;
+};
+Result run(const std::string& args) {
+  Result r{0, {}};
+  r.out = test::run_command(std::string(PDTRACK_CLI) + " " + args, r.status);
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(PDTRACK_BINARY_DIR) / "test_runner_options" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+nlohmann::json read_json(const fs::path& f) {
+  std::ifstream in(f);
+  return nlohmann::json::parse(in);
+}
+
+std::string kick() { return (test::shared_dir() / "mocap/deepmimic/humanoid3d_kick.txt").string(); }
+
+// Every shared option away from its default, so that one a command dropped
+// would change its numbers: gains, beta, the World method's frame, the
+// velocity source, the differences, the model error, the rate, the trim.
+const std::string settings =
+    " --methods lincomp,world --kp 300 --beta 0.5 --reference root --velocity simulator --differences aligned"
+    " --model-error 5 --rate 120 --start 0.2 --end 1.0 --threads 2";
+
+nlohmann::json eval_results(const std::string& scale, const fs::path& dir) {
+  const fs::path f = dir / "eval.json";
+  const Result r = run("eval " + kick() + settings + " --scales " + scale + " --json " + f.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  return read_json(f)["results"];
+}
+
+// The sweep at one value of kp is eval's run with that kp.
+TEST(RunnerOptions, SweepTakesEvalsOptionsAndMeasuresWhatEvalMeasures) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("sweep");
+  const auto eval = eval_results("1.1", dir);
+  const fs::path f = dir / "sweep.json";
+  const std::string sweep_settings = [] {
+    std::string s = settings;
+    s.replace(s.find(" --kp 300"), 9, "");
+    return s;
+  }();
+  const Result r = run("sweep " + kick() + sweep_settings + " --scales 1.1 --param kp --values 300 --json " + f.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = read_json(f);
+  EXPECT_EQ(j["config"]["reference"], "root");
+  EXPECT_EQ(j["config"]["velocity"], "simulator");
+  const auto& points = j["points"];
+  ASSERT_EQ(points.size(), 1u);
+  ASSERT_EQ(points[0]["results"].size(), 2u);
+  ASSERT_EQ(eval.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(points[0]["results"][k]["method"], eval[k]["method"]);
+    EXPECT_EQ(points[0]["results"][k]["all"], eval[k]["all"]) << k;
+    EXPECT_EQ(points[0]["results"][k]["leaf"], eval[k]["leaf"]) << k;
+  }
+}
+
+// Stress's undisturbed run at 1x with no tail is eval's run: its largest
+// error over the ticks and bodies is eval's maximum, to the bit.
+TEST(RunnerOptions, StressTakesEvalsOptionsAndItsUndisturbedRunIsEvals) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = scratch("stress");
+  const auto eval = eval_results("1.1", dir);
+  const fs::path f = dir / "stress.json";
+  const Result r = run("stress " + kick() + settings +
+                       " --scales 1.1 --speed 1 --tail 0 --push-newtons 0 --garbage 0 --json " + f.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = read_json(f);
+  EXPECT_EQ(j["rate_hz"], 120.0);
+  EXPECT_EQ(j["config"]["kp"], 300.0);
+  EXPECT_EQ(j["config"]["differences"], "aligned");
+  ASSERT_EQ(eval.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    bool seen = false;
+    for (const auto& row : j["rows"]) {
+      if (row["method"] != eval[k]["method"]) continue;
+      seen = true;
+      EXPECT_EQ(row["baseline_max_angular_deg"], eval[k]["all"]["max_angular_deg"]) << row["method"];
+      EXPECT_EQ(row["baseline_max_linear_cm"], eval[k]["all"]["max_linear_cm"]) << row["method"];
+    }
+    EXPECT_TRUE(seen) << eval[k]["method"];
+  }
+}
+
+// A bad value of a shared option: each command names it and exits non-zero,
+// before loading anything.
+TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
+  const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
+  const std::string commands[] = {"eval " + motion, "sweep " + motion + " --param kp --values 200",
+                                  "stress " + motion + " --max-seconds 0.3"};
+  const std::pair<std::string, std::string> bad[] = {
+      {" --velocity backward", "--velocity: unknown velocity source 'backward' (expected backward_difference or simulator)"},
+      {" --reference sideways", "--reference: unknown reference frame 'sideways' (expected world or root)"},
+      {" --differences central", "--differences: unknown differences 'central' (expected paper or aligned)"},
+      {" --methods local,lcp", "--methods: unknown error method 'lcp' (expected local, world or lincomp)"},
+      {" --scales 1,abc", "--scales: 'abc' is not a number"},
+      {" --scales 20", "--scales: '20' is not a scale in (0.1, 10)"},
+      {" --start 1.5x", "--start: '1.5x': expected a non-negative time"},
+      {" --kp -3", "--kp"},
+  };
+  for (const std::string& command : commands)
+    for (const auto& [option, message] : bad) {
+      const Result r = run(command + option);
+      EXPECT_NE(r.status, 0) << command << option;
+      EXPECT_NE(r.out.find(message), std::string::npos) << command << option << "\n" << r.out;
+      EXPECT_EQ(r.out.find("Tracking Results"), std::string::npos) << r.out;
+    }
+}
+
+TEST(RunnerOptions, SweepAndStressRefuseWhatTheyWouldIgnore) {
+  const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
+  const std::pair<std::string, std::string> bad[] = {
+      {"sweep " + motion + " --param kp --values 200 --scales 1.0,1.1",
+       "--scales: sweep runs one scale (sweep the scale with --param scale)"},
+      {"sweep " + motion + " --param beta --values 0,1 --beta 0.5", "--beta: not with --param beta"},
+      {"sweep " + motion + " --param scale --values 1,1.1 --scales 1.1", "--scales: not with --param scale"},
+      {"sweep " + motion + " --param kp --values 200,x", "--values: 'x' is not a number"},
+      {"stress " + motion + " --scales 1.0,1.1", "--scales: stress runs one scale"},
+      {"stress " + motion + " --push-body nose", "--push-body: unknown body 'nose'"},
+      {"stress " + motion + " --soak 1 --methods local --speed 2", "--speed: not with --soak"},
+  };
+  for (const auto& [command, message] : bad) {
+    const Result r = run(command);
+    EXPECT_NE(r.status, 0) << command;
+    EXPECT_NE(r.out.find(message), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace pdtrack
+#endif
