@@ -53,13 +53,7 @@ App::App(const Options& options)
   }
   for (auto& c : clips_) c.label = clip_label(c.file);
 
-  SimulationSettings s;
-  s.tracker.error.method = options_.method;
-  s.tracker.error.reference = options_.reference;
-  s.tracker.error.beta = options_.beta;
-  s.tracker.gains = pdtrack::Gains::critically_damped(options_.kp);
-  s.scale = options_.scale;
-  sim_ = std::make_unique<Simulation>(load_clip(clips_.front().file), s);  // the first clip must load
+  sim_ = std::make_unique<Simulation>(load_clip(clips_.front().file), options_.simulation);  // the first clip must load
   character_changed();
 }
 
@@ -97,18 +91,22 @@ void App::add_clips(const std::vector<std::filesystem::path>& files) {
   if (!files.empty()) select_clip(int(clips_.size() - files.size()));  // play the first dropped clip
 }
 
-void App::perform(Action action) {
-  switch (action) {
+void App::set_scale(double scale) {
+  sim_->set_scale(scale);
+  character_changed();
+}
+
+void App::perform(const Command& command) {
+  const pdtrack::TrackerSettings& live = sim_->settings().tracker;
+  switch (command.action) {
     case Action::toggle_help: view_.help = !view_.help; break;
     case Action::method_local: sim_->set_method(pdtrack::ErrorMethod::local); break;
     case Action::method_world: sim_->set_method(pdtrack::ErrorMethod::world); break;
     case Action::method_lincomp: sim_->set_method(pdtrack::ErrorMethod::linear_compensation); break;
-    case Action::beta_down: sim_->set_beta(std::round((sim_->settings().tracker.error.beta - 0.1) * 10) / 10); break;
-    case Action::beta_up: sim_->set_beta(std::round((sim_->settings().tracker.error.beta + 0.1) * 10) / 10); break;
-    case Action::toggle_scale:
-      sim_->set_scale(sim_->settings().scale == 1.0 ? 1.1 : 1.0);
-      character_changed();
-      break;
+    case Action::beta_down: sim_->set_beta(std::round((live.error.beta - 0.1) * 10) / 10); break;
+    case Action::beta_up: sim_->set_beta(std::round((live.error.beta + 0.1) * 10) / 10); break;
+    case Action::set_beta: sim_->set_beta(command.value); break;
+    case Action::toggle_scale: set_scale(sim_->settings().scale == 1.0 ? 1.1 : 1.0); break;
     case Action::toggle_pause: view_.paused = !view_.paused; break;
     case Action::single_tick:
       view_.paused = true;  // a single step only makes sense on a paused clip
@@ -117,12 +115,15 @@ void App::perform(Action action) {
     case Action::restart: sim_->restart(); break;
     case Action::next_clip: select_clip(current_clip_ + 1); break;
     case Action::previous_clip: select_clip(current_clip_ - 1); break;
+    case Action::select_clip: select_clip(int(command.value)); break;
     case Action::cycle_gains: {
-      const auto* it = std::find(std::begin(kp_choices), std::end(kp_choices), sim_->settings().tracker.gains.kp);
+      const auto* it = std::find(std::begin(kp_choices), std::end(kp_choices), live.gains.kp);
       sim_->set_kp(it == std::end(kp_choices) || it + 1 == std::end(kp_choices) ? kp_choices[0] : *(it + 1));
       break;
     }
-    case Action::save_exr: exr_pending_ = true; break;  // written after this frame's scene is drawn
+    case Action::set_kp: sim_->set_kp(command.value); break;
+    case Action::set_reference: sim_->set_reference(pdtrack::ReferenceFrame(int(command.value))); break;
+    case Action::save_exr: exr_pending_ = true; break;  // written once the scene is next drawn
     case Action::toggle_targets: view_.targets = !view_.targets; break;
     case Action::toggle_panel: view_.panel = !view_.panel; break;
     case Action::reset_camera:
@@ -130,6 +131,12 @@ void App::perform(Action action) {
       camera_snapped_ = false;
       break;
     case Action::quit: quit_ = true; break;
+    case Action::set_push_impulse: view_.push_impulse_ns = float(command.value); break;
+    case Action::reset_stats: sim_->errors().reset(); break;
+    case Action::toggle_simulated: view_.simulated = !view_.simulated; break;
+    case Action::toggle_desired: view_.desired = !view_.desired; break;
+    case Action::toggle_shadows: view_.shadows = !view_.shadows; break;
+    case Action::toggle_follow: view_.follow = !view_.follow; break;
   }
 }
 
@@ -271,11 +278,11 @@ int App::run() {
     ctx.kp_choices = kp_choices;
     ctx.frames_per_s = frames_per_s_;
     ctx.fixed_step_s = fixed_dt;
-    const PanelRequests req = ui_.draw(*sim_, view_, ctx);
+    const PanelOutput panel = ui_.draw(*sim_, view_, ctx);
     int win_w = 0, win_h = 0;
     window_.window_size(win_w, win_h);
     // Centre the character in what the panel leaves of the window.
-    camera_.set_lens_shift(view_.panel && win_w > 0 ? std::min(0.45, req.panel_right_px / win_w) : 0.0);
+    camera_.set_lens_shift(view_.panel && win_w > 0 ? std::min(0.45, panel.panel_right_px / win_w) : 0.0);
     ui_.end_frame();
     if (last_frame && !options_.screenshot.empty() && options_.screenshot_with_ui) {
       int w = 0, h = 0;
@@ -285,13 +292,7 @@ int App::run() {
     gl_check_.end_frame(frame_);
     window_.swap_buffers();
 
-    if (req.select_clip >= 0) select_clip(req.select_clip);
-    if (req.scale) {
-      sim_->set_scale(*req.scale);
-      character_changed();
-    }
-    if (req.restart) sim_->restart();
-    if (req.save_exr) exr_pending_ = true;
+    for (const Command& c : panel.commands) perform(c);
     ++frame_;
     if (bounded && frame_ >= options_.frames) break;
   }

@@ -27,13 +27,15 @@ class App final : public Controls {
   // The loop; returns the process exit code.
   int run();
 
-  void perform(Action action) override;
+  // The one dispatch: keys, scripted keys and the panel all end here.
+  void perform(const Command& command) override;
   void click(double x_px, double y_px) override;
   void add_clips(const std::vector<std::filesystem::path>& files) override;
 
  private:
   bool select_clip(int index);  // false (and clip_error_ set) if it does not load
   void character_changed();     // the tracker was rebuilt: new models, new meshes
+  void set_scale(double scale);  // rebuilds the tracker at the same clip frame
   void render_frame(double elapsed_s);
   void save_exr();
   void print_status(const std::string& event) const;

@@ -33,7 +33,7 @@ std::span<const KeyBinding> key_bindings() {
 void Input::on_key(int glfw_key, int) {
   for (const KeyBinding& b : key_bindings())
     if (b.glfw_key == glfw_key) {
-      controls_.perform(b.action);
+      controls_.perform({b.action});
       return;
     }
 }

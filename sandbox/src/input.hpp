@@ -1,37 +1,18 @@
 #pragma once
 // What keys and the mouse do. One table binds keys to actions (the help
 // panel lists the same table); real and scripted key presses both enter
-// through on_key. Mouse: left drag orbits, right or middle drag pans, the
-// wheel zooms, a left click without a drag pushes the body under the cursor.
+// through on_key and reach the application as Commands (actions.hpp).
+// Mouse: left drag orbits, right or middle drag pans, the wheel zooms, a
+// left click without a drag pushes the body under the cursor.
 #include <filesystem>
 #include <span>
 #include <vector>
 
+#include "actions.hpp"
 #include "camera.hpp"
 #include "window.hpp"
 
 namespace sandbox {
-
-enum class Action {
-  toggle_help,
-  method_local,
-  method_world,
-  method_lincomp,
-  beta_down,
-  beta_up,
-  toggle_scale,
-  toggle_pause,
-  single_tick,
-  restart,
-  next_clip,
-  previous_clip,
-  cycle_gains,
-  save_exr,
-  toggle_targets,
-  toggle_panel,
-  reset_camera,
-  quit,
-};
 
 struct KeyBinding {
   int glfw_key;
@@ -46,7 +27,7 @@ std::span<const KeyBinding> key_bindings();
 class Controls {
  public:
   virtual ~Controls() = default;
-  virtual void perform(Action action) = 0;
+  virtual void perform(const Command& command) = 0;
   virtual void click(double x_px, double y_px) = 0;  // window coordinates, origin top-left
   virtual void add_clips(const std::vector<std::filesystem::path>& files) = 0;
 };

@@ -6,7 +6,9 @@ namespace sandbox {
 
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
   CLI::App app{"pdtrack-sandbox: watch the three state-error methods track motion capture, live"};
-  std::string method = "local", reference = "world";
+  pdtrack::TrackerSettings& tracker = o.simulation.tracker;
+  std::string method(pdtrack::to_string(tracker.error.method)), reference(pdtrack::to_string(tracker.error.reference));
+  double kp = tracker.gains.kp;
   o.data_dir = PDTRACK_SANDBOX_DATA_DIR;
   app.add_option("motions", o.motions, "BVH / DeepMimic / keyframe clips for the picker (default: the project's default motion)");
   app.add_option("--frames", o.frames, "run this many frames, then exit 0 (headless use)")->check(CLI::NonNegativeNumber);
@@ -14,9 +16,9 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_flag("--screenshot-ui", o.screenshot_with_ui, "include the panel in the screenshot");
   app.add_option("--method", method, "local | world | lincomp")->check(CLI::IsMember({"local", "world", "lincomp", "linear_compensation"}));
   app.add_option("--reference", reference, "World method's reference frame: world | root")->check(CLI::IsMember({"world", "root"}));
-  app.add_option("--scale", o.scale, "the simulated model's kinematic scale (paper: 1.0, 1.1)")->check(CLI::Range(0.5, 2.0));
-  app.add_option("--beta", o.beta, "Linear Compensation weight beta")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--kp", o.kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
+  app.add_option("--scale", o.simulation.scale, "the simulated model's kinematic scale (paper: 1.0, 1.1)")->check(CLI::Range(0.5, 2.0));
+  app.add_option("--beta", tracker.error.beta, "Linear Compensation weight beta")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--kp", kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
   app.add_option("--keys", o.keys, "scripted keys KEY@FRAME,... e.g. \"2@50,3@100,F12@110\"");
   app.add_option("--clicks", o.clicks, "scripted left clicks X:Y@FRAME,... (window coordinates): push the body there");
   app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
@@ -38,8 +40,9 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  o.method = pdtrack::parse_error_method(method);
-  o.reference = pdtrack::parse_reference_frame(reference);
+  tracker.error.method = pdtrack::parse_error_method(method);
+  tracker.error.reference = pdtrack::parse_reference_frame(reference);
+  tracker.gains = pdtrack::Gains::critically_damped(kp);
   o.vsync = !no_vsync && o.frames == 0;  // a bounded run goes as fast as it can
   return std::nullopt;
 }

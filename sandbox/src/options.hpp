@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "control/state_error.hpp"
+#include "simulation.hpp"
 
 namespace sandbox {
 
@@ -15,9 +15,7 @@ struct Options {
   int frames = 0;                              // 0: run until the window closes
   std::filesystem::path screenshot;            // PNG of the last frame (with --frames)
   bool screenshot_with_ui = false;
-  pdtrack::ErrorMethod method = pdtrack::ErrorMethod::local;
-  pdtrack::ReferenceFrame reference = pdtrack::ReferenceFrame::world;
-  double scale = 1.0, beta = 1.0, kp = 200.0;
+  SimulationSettings simulation;               // --method, --reference, --beta, --kp, --scale
   std::string keys;                            // scripted keys "2@50,3@100"
   std::string clicks;                          // scripted clicks "320:180@60"
   int width = 1280, height = 720;

@@ -15,8 +15,15 @@
 
 namespace sandbox {
 
+// The library's defaults, but looping: a demo plays on.
+inline pdtrack::TrackerSettings looping_tracker_settings() {
+  pdtrack::TrackerSettings s;
+  s.loop = true;
+  return s;
+}
+
 struct SimulationSettings {
-  pdtrack::TrackerSettings tracker{.loop = true};  // live; kv = 2 sqrt(kp) (critically damped, as the paper); a demo plays on
+  pdtrack::TrackerSettings tracker = looping_tracker_settings();  // live; kv = 2 sqrt(kp) (critically damped, as the paper)
   double scale = 1.0;  // the simulated model's kinematic dimensions (TrackedMotionOptions::scale)
 };
 

@@ -56,13 +56,15 @@ void UiPanel::end_frame() {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
-void UiPanel::draw_help(ViewToggles& view) {
+void UiPanel::draw_help(const ViewToggles& view, std::vector<Command>& commands) {
   if (!view.help) return;
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 10, vp->WorkPos.y + 10), ImGuiCond_Always,
                           ImVec2(1, 0));
   ImGui::SetNextWindowBgAlpha(0.85f);
-  ImGui::Begin("Help (H)", &view.help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+  bool open = true;
+  ImGui::Begin("Help (H)", &open, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+  if (!open) commands.push_back({Action::toggle_help});
   if (ImGui::BeginTable("keys", 2)) {
     for (const KeyBinding& b : key_bindings()) {
       ImGui::TableNextRow();
@@ -80,22 +82,35 @@ void UiPanel::draw_help(ViewToggles& view) {
   ImGui::End();
 }
 
-PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelContext& ctx) {
-  PanelRequests req;
-  draw_help(view);
-  if (!view.panel) return req;
+namespace {
+
+// A checkbox showing `value` that asks for `toggle` when clicked.
+void toggle_box(const char* label, bool value, Action toggle, std::vector<Command>& commands) {
+  if (ImGui::Checkbox(label, &value)) commands.push_back({toggle});
+}
+
+}  // namespace
+
+PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const PanelContext& ctx) {
+  PanelOutput out;
+  std::vector<Command>& commands = out.commands;
+  draw_help(view, commands);
+  if (!view.panel) return out;
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowSizeConstraints(ImVec2(330, 0), ImVec2(420, std::max(100.0f, vp->WorkSize.y - 20)));
   ImGui::SetNextWindowBgAlpha(0.85f);
-  ImGui::Begin("pdtrack", &view.panel, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize);
-  req.panel_right_px = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
+  bool open = true;
+  ImGui::Begin("pdtrack", &open, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize);
+  if (!open) commands.push_back({Action::toggle_panel});
+  out.panel_right_px = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
 
   // Clip picker.
   const char* current = ctx.clips.empty() ? "(none)" : ctx.clips[size_t(ctx.current_clip)].label.c_str();
   if (ImGui::BeginCombo("clip", current)) {
     for (int k = 0; k < int(ctx.clips.size()); ++k)
-      if (ImGui::Selectable(ctx.clips[size_t(k)].label.c_str(), k == ctx.current_clip)) req.select_clip = k;
+      if (ImGui::Selectable(ctx.clips[size_t(k)].label.c_str(), k == ctx.current_clip))
+        commands.push_back({Action::select_clip, double(k)});
     ImGui::EndCombo();
   }
   if (!ctx.clip_error.empty()) ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "%s", ctx.clip_error.c_str());
@@ -117,51 +132,53 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
     ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "divergences: %d", tracker.status().divergence_events);
 
   section("controller");
+  const pdtrack::TrackerSettings& settings = sim.settings().tracker;
   ImGui::Text("method: %s", reported_method(sim).c_str());
-  int method = int(sim.settings().tracker.error.method);
-  bool changed = ImGui::RadioButton("Local", &method, int(pdtrack::ErrorMethod::local));
-  ImGui::SameLine();
-  changed |= ImGui::RadioButton("World", &method, int(pdtrack::ErrorMethod::world));
-  ImGui::SameLine();
-  changed |= ImGui::RadioButton("Lin. Comp.", &method, int(pdtrack::ErrorMethod::linear_compensation));
-  if (changed) sim.set_method(pdtrack::ErrorMethod(method));
-  float beta = float(sim.settings().tracker.error.beta);
-  if (ImGui::SliderFloat("beta", &beta, 0.0f, 1.0f, "%.2f")) sim.set_beta(beta);
-  int reference = int(sim.settings().tracker.error.reference);
+  int method = int(settings.error.method);
+  const std::pair<const char*, pdtrack::ErrorMethod> methods[] = {{"Local", pdtrack::ErrorMethod::local},
+                                                                  {"World", pdtrack::ErrorMethod::world},
+                                                                  {"Lin. Comp.", pdtrack::ErrorMethod::linear_compensation}};
+  for (const auto& [label, m] : methods) {
+    if (m != methods[0].second) ImGui::SameLine();
+    if (ImGui::RadioButton(label, &method, int(m))) commands.push_back({method_action(m)});
+  }
+  float beta = float(settings.error.beta);
+  if (ImGui::SliderFloat("beta", &beta, 0.0f, 1.0f, "%.2f")) commands.push_back({Action::set_beta, beta});
+  int reference = int(settings.error.reference);
   const char* references[] = {"world (l = 0)", "root (l = 1)"};
-  if (ImGui::Combo("reference", &reference, references, 2)) sim.set_reference(pdtrack::ReferenceFrame(reference));
+  if (ImGui::Combo("reference", &reference, references, 2)) commands.push_back({Action::set_reference, double(reference)});
   char kp_label[64];
-  std::snprintf(kp_label, sizeof kp_label, "kp %.0f, kv %.2f", sim.settings().tracker.gains.kp, 2 * std::sqrt(sim.settings().tracker.gains.kp));
+  std::snprintf(kp_label, sizeof kp_label, "kp %.0f, kv %.2f", settings.gains.kp, 2 * std::sqrt(settings.gains.kp));
   if (ImGui::BeginCombo("gains", kp_label)) {
     for (double kp : ctx.kp_choices) {
       char l[32];
       std::snprintf(l, sizeof l, "kp %.0f", kp);
-      if (ImGui::Selectable(l, kp == sim.settings().tracker.gains.kp)) sim.set_kp(kp);
+      if (ImGui::Selectable(l, kp == settings.gains.kp)) commands.push_back({Action::set_kp, kp});
     }
     ImGui::EndCombo();
   }
-  bool scaled = sim.settings().scale != 1.0;
-  if (ImGui::Checkbox("model scale 1.1", &scaled)) req.scale = scaled ? 1.1 : 1.0;
+  toggle_box("model scale 1.1", sim.settings().scale != 1.0, Action::toggle_scale, commands);
   ImGui::SameLine();
   ImGui::Text("(now %.2f)", sim.settings().scale);
-  ImGui::SliderFloat("push (N s)", &view.push_impulse_ns, 0.0f, 200.0f, "%.0f");
+  float impulse = view.push_impulse_ns;
+  if (ImGui::SliderFloat("push (N s)", &impulse, 0.0f, 200.0f, "%.0f")) commands.push_back({Action::set_push_impulse, impulse});
 
   section("view");
-  ImGui::Checkbox("simulated", &view.simulated);
+  toggle_box("simulated", view.simulated, Action::toggle_simulated, commands);
   ImGui::SameLine();
-  ImGui::Checkbox("desired", &view.desired);
+  toggle_box("desired", view.desired, Action::toggle_desired, commands);
   ImGui::SameLine();
-  ImGui::Checkbox("shadows", &view.shadows);
-  ImGui::Checkbox("targets z, theta' (T)", &view.targets);
+  toggle_box("shadows", view.shadows, Action::toggle_shadows, commands);
+  toggle_box("targets z, theta' (T)", view.targets, Action::toggle_targets, commands);
   ImGui::SameLine();
-  ImGui::Checkbox("follow", &view.follow);
-  if (ImGui::Button(view.paused ? "run" : "pause")) view.paused = !view.paused;
+  toggle_box("follow", view.follow, Action::toggle_follow, commands);
+  if (ImGui::Button(view.paused ? "run" : "pause")) commands.push_back({Action::toggle_pause});
   ImGui::SameLine();
-  if (ImGui::Button("restart")) req.restart = true;
+  if (ImGui::Button("restart")) commands.push_back({Action::restart});
   ImGui::SameLine();
-  if (ImGui::Button("reset stats")) sim.errors().reset();
+  if (ImGui::Button("reset stats")) commands.push_back({Action::reset_stats});
   ImGui::SameLine();
-  if (ImGui::Button("save EXR")) req.save_exr = true;
+  if (ImGui::Button("save EXR")) commands.push_back({Action::save_exr});
   if (!ctx.last_capture.empty()) ImGui::TextDisabled("saved %s", ctx.last_capture.c_str());
 
   section("tracking error (paper sec. 4.1): running mean / max");
@@ -206,7 +223,7 @@ PanelRequests UiPanel::draw(Simulation& sim, ViewToggles& view, const PanelConte
   }
   ImGui::TextDisabled("H: help");
   ImGui::End();
-  return req;
+  return out;
 }
 
 }  // namespace sandbox

@@ -1,14 +1,14 @@
 #pragma once
 // The Dear ImGui panel (clip picker, method, beta, gains, reference frame,
 // scale, push size, live error plots, the paper's mean/max table) and the
-// help panel (H). Live settings go straight to the Simulation; what needs
-// the application (a new clip, a new scale, a capture) comes back as requests.
+// help panel (H). The panel only reads: every change made in it comes back
+// as a Command, which the application performs as it does a key's.
 #include <filesystem>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "actions.hpp"
 #include "simulation.hpp"
 
 namespace sandbox {
@@ -37,11 +37,9 @@ struct PanelContext {
   double fixed_step_s = 0;  // > 0: a fixed time per frame (bounded run), real time does not apply
 };
 
-struct PanelRequests {
-  int select_clip = -1;
-  std::optional<double> scale;
-  bool save_exr = false, restart = false;
-  double panel_right_px = 0;  // where the panel ends (0 when hidden)
+struct PanelOutput {
+  std::vector<Command> commands;  // in the order the controls were used
+  double panel_right_px = 0;      // where the panel ends (0 when hidden)
 };
 
 // The method as the panel reports it, read from the tracker's live options
@@ -56,11 +54,11 @@ class UiPanel {
   UiPanel& operator=(const UiPanel&) = delete;
 
   void begin_frame();
-  PanelRequests draw(Simulation& simulation, ViewToggles& view, const PanelContext& context);
+  PanelOutput draw(const Simulation& simulation, const ViewToggles& view, const PanelContext& context);
   void end_frame();  // renders onto the window's framebuffer
 
  private:
-  void draw_help(ViewToggles& view);
+  void draw_help(const ViewToggles& view, std::vector<Command>& commands);
   std::vector<float> plot_buffer_;
 };
 

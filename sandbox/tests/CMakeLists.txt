@@ -67,6 +67,12 @@ add_test(NAME sandbox_key_switching
   COMMAND ${_run} keys --frames 110 ${_window} --keys "2@40,3@80,1@100"
           --expect-status "${_check} status @LOG@ 40:world 80:lincomp 100:local")
 
+# The command line's settings reach the simulation (options.hpp embeds the
+# SimulationSettings): the status line of a no-op key shows each of them.
+add_test(NAME sandbox_settings_from_options
+  COMMAND ${_run} settings --frames 3 ${_window} --hide-panel --method world --scale 1.1 --beta 0.3 --kp 400 --keys "c@1"
+          --expect-status "grep -q ^frame.1.key.c.method.world.clip_time.[0-9.]*.scale.1.10.beta.0.30.kp.400.paused.0 @LOG@")
+
 # A click on a body pushes it through the picker and the pre-tick callback:
 # the linear error rises (key 1 is a no-op that prints the status).
 add_test(NAME sandbox_click_push
@@ -83,9 +89,10 @@ add_test(NAME sandbox_no_gl_errors
   COMMAND ${_run} gl --frames 600 ${_window} --check-gl --targets --method lincomp --keys "S@200,2@300,N@400,R@500,H@510,]@520,[@530,G@540,space@550,.@560,space@570,F12@580"
           --clicks "320:180@450" --capture-dir ${_work}/gl_exr)
 
-set_tests_properties(sandbox_key_switching sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
+set_tests_properties(sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
 
 # One Xvfb at a time: concurrent `xvfb-run -a` can race for a display number.
 set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp
   sandbox_control_no_ghost_run sandbox_control_no_red_run
-  sandbox_key_switching sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES RESOURCE_LOCK xvfb)
+  sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors
+  PROPERTIES RESOURCE_LOCK xvfb)

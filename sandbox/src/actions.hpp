@@ -1,0 +1,58 @@
+#pragma once
+// Everything the user can do to the sandbox, whatever it comes from: a key
+// (the binding table in input.cpp), a scripted key (--keys, through the same
+// table) or the panel all become a Command, and App::perform is the one
+// place that carries Commands out.
+#include "pdtrack/settings.hpp"
+
+namespace sandbox {
+
+enum class Action {
+  // Bound to keys (input.cpp's table; the help panel lists it).
+  toggle_help,
+  method_local,
+  method_world,
+  method_lincomp,
+  beta_down,
+  beta_up,
+  toggle_scale,
+  toggle_pause,
+  single_tick,
+  restart,
+  next_clip,
+  previous_clip,
+  cycle_gains,
+  save_exr,
+  toggle_targets,
+  toggle_panel,
+  reset_camera,
+  quit,
+  // The panel's controls that set a value (Command::value).
+  set_beta,            // beta in [0, 1]
+  set_kp,              // kp, kv = 2 sqrt(kp)
+  set_reference,       // a pdtrack::ReferenceFrame, as a number
+  select_clip,         // the clip's index
+  set_push_impulse,    // N s
+  reset_stats,
+  toggle_simulated,
+  toggle_desired,
+  toggle_shadows,
+  toggle_follow,
+};
+
+struct Command {
+  Action action;
+  double value = 0;  // for the set_* and select_clip actions
+};
+
+// The key's action that selects `method` (1, 2, 3).
+inline Action method_action(pdtrack::ErrorMethod method) {
+  switch (method) {
+    case pdtrack::ErrorMethod::local: return Action::method_local;
+    case pdtrack::ErrorMethod::world: return Action::method_world;
+    case pdtrack::ErrorMethod::linear_compensation: return Action::method_lincomp;
+  }
+  return Action::method_local;
+}
+
+}  // namespace sandbox
