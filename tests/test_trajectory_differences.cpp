@@ -11,6 +11,7 @@
 
 #include "dynamics/kinematics.hpp"
 #include "control/trajectory.hpp"
+#include "model/state_difference.hpp"
 #include "test_support.hpp"
 #include "math/rotation.hpp"
 

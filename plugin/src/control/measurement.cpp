@@ -2,6 +2,7 @@
 
 #include "control/trajectory.hpp"
 #include "math/rotation.hpp"
+#include "model/state_difference.hpp"
 
 namespace pdtrack {
 

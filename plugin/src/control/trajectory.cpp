@@ -1,21 +1,11 @@
 #include "control/trajectory.hpp"
 #include "math/rotation.hpp"
+#include "model/state_difference.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
 namespace pdtrack {
-
-void configuration_difference(const Model& model, const State& a, const State& b, double h, std::span<double> v) {
-  // Root: the world-frame rotation R_b R_a^-1 and the origin displacement.
-  set_block3(v, 0, rotation_vector(b.rotation[0] * glm::conjugate(a.rotation[0])) / h);
-  set_block3(v, 3, (b.root_position_world_m - a.root_position_world_m) / h);
-  // Joints: q_b = q_a exp(h omega_child), omega in the child frame.
-  for (int i = 1; i < model.body_count(); ++i) {
-    const auto u = static_cast<size_t>(i);
-    set_block3(v, Model::dof_offset(i), rotation_vector(glm::conjugate(a.rotation[u]) * b.rotation[u]) / h);
-  }
-}
 
 Trajectory::Trajectory(const Model& model, std::vector<State> configurations, double rate_hz, Differences d)
     : body_count_(model.body_count()),

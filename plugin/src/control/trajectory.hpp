@@ -58,10 +58,4 @@ class Trajectory {
   std::vector<BodyVelocity> velocities_;
 };
 
-// Joint-space velocity that carries configuration a to configuration b in
-// time h (root: world angular velocity, origin velocity; joints: the
-// relative angular velocity in the child frame, Bullet's convention), so that
-// b = a (+) h v. Used by the finite differences and by measured-state differencing.
-void configuration_difference(const Model& model, const State& a, const State& b, double h, std::span<double> v);
-
 }  // namespace pdtrack
