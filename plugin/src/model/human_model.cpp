@@ -1,6 +1,7 @@
 #include "pdtrack/human.hpp"
 
 #include "math/rotation.hpp"
+#include "model/human_topology.hpp"
 #include "model/solid.hpp"
 
 #include <cmath>
@@ -13,12 +14,6 @@ namespace pdtrack {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-constexpr std::array<std::string_view, human_body_count> names = {
-    "pelvis",      "abdomen",        "thorax",      "head",         "left_clavicle",  "left_upper_arm",
-    "left_forearm", "left_hand",     "right_clavicle", "right_upper_arm", "right_forearm", "right_hand",
-    "left_thigh",  "left_shank",     "left_foot",   "right_thigh",  "right_shank",    "right_foot"};
-constexpr std::array<int, human_body_count> parents = {-1, 0, 1, 2, 2, 4, 5, 6, 2, 8, 9, 10, 0, 12, 13, 0, 15, 16};
 
 // The fraction of an elliptical cylinder's volume beyond x = h a on one side:
 // the clavicle split of the upper trunk (docs/body-model.md).
@@ -176,11 +171,11 @@ int axial_reference(int body) { return body == left_clavicle || body == right_cl
 
 }  // namespace
 
-std::string_view human_body_name(int body) { return names.at(static_cast<size_t>(body)); }
-int human_body_parent(int body) { return parents.at(static_cast<size_t>(body)); }
+std::string_view human_body_name(int body) { return human_topology.at(static_cast<size_t>(body)).name; }
+int human_body_parent(int body) { return human_topology.at(static_cast<size_t>(body)).parent; }
 int human_body_index(std::string_view name) {
   for (int b = 0; b < human_body_count; ++b)
-    if (names[static_cast<size_t>(b)] == name) return b;
+    if (human_topology[static_cast<size_t>(b)].name == name) return b;
   return -1;
 }
 
@@ -203,18 +198,21 @@ Skeleton default_skeleton(const Subject& s) {
     const double sx = side == 0 ? -1.0 : 1.0;  // left is -X
     const int clav = side == 0 ? left_clavicle : right_clavicle;
     R[clav] = side == 0 ? left_clavicle_frame() : right_clavicle_frame();
+    const int upper_arm = human_primary_child(clav), forearm = human_primary_child(upper_arm),
+              hand = human_primary_child(forearm);
     o[clav] = o[head] + Vec3(sx * clavicle_cut * shoulder_half_width, 0, 0);
-    o[clav + 1] = o[head] + Vec3(sx * shoulder_half_width, 0, 0);
-    o[clav + 2] = o[clav + 1] - Vec3(0, 0, s.P_m(5));
-    o[clav + 3] = o[clav + 2] - Vec3(0, 0, s.P_m(3));
-    R[clav + 1] = R[clav + 2] = R[clav + 3] = arm_frame();
+    o[upper_arm] = o[head] + Vec3(sx * shoulder_half_width, 0, 0);
+    o[forearm] = o[upper_arm] - Vec3(0, 0, s.P_m(5));
+    o[hand] = o[forearm] - Vec3(0, 0, s.P_m(3));
+    R[upper_arm] = R[forearm] = R[hand] = arm_frame();
 
     const int thigh = side == 0 ? left_thigh : right_thigh;
+    const int shank = human_primary_child(thigh), foot = human_primary_child(shank);
     o[thigh] = o[pelvis] + Vec3(sx * hip_half_width, 0, 0);
-    o[thigh + 1] = o[thigh] - Vec3(0, 0, s.P_m(8));
-    o[thigh + 2] = o[thigh + 1] - Vec3(0, 0, s.P_m(7));
-    R[thigh] = R[thigh + 1] = down_frame();
-    R[thigh + 2] = foot_frame();
+    o[shank] = o[thigh] - Vec3(0, 0, s.P_m(8));
+    o[foot] = o[shank] - Vec3(0, 0, s.P_m(7));
+    R[thigh] = R[shank] = down_frame();
+    R[foot] = foot_frame();
   }
   return k;
 }
@@ -270,7 +268,7 @@ Model build_human_model(const Subject& s, const Skeleton& k, double scale, Vec3 
     const auto u = static_cast<size_t>(i);
     Body& b = bodies[u];
     b.name = std::string(human_body_name(i));
-    b.parent = parents[u];
+    b.parent = human_topology[u].parent;
     b.length_m = scale * k.length_m[u];
     if (b.parent >= 0) {
       const auto p = static_cast<size_t>(b.parent);

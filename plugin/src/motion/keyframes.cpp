@@ -42,9 +42,7 @@ KeyPose parse_pose(std::string_view source, const json& p, const std::string& wh
     } else if (key == "rotations_deg") {
       if (!value.is_object()) fail(source, where + ".rotations_deg: expected an object of body name: [x, y, z] degrees");
       for (const auto& [body, r] : value.items()) {
-        int b = -1;
-        for (int i = 0; i < human_body_count; ++i)
-          if (body == human_body_name(i)) b = i;
+        const int b = human_body_index(body);
         if (b < 0) fail(source, where + ".rotations_deg: unknown body '" + body + "' (expected one of the 18 body names)");
         // Rotation vectors are interpolated component-wise: keep them off the pi wrap.
         pose.rotation_deg[static_cast<size_t>(b)] = vec3(source, r, where + ".rotations_deg." + body, 179.0, "degrees");
