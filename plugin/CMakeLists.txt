@@ -17,6 +17,23 @@ target_compile_features(pdtrack PUBLIC cxx_std_20)
 target_compile_options(pdtrack PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pdtrack PUBLIC PkgConfig::BULLET glm::glm PRIVATE nlohmann_json::nlohmann_json)
 include(GNUInstallDirs)
+# The built-in skeleton maps: data/maps/*.json, embedded at build time
+# (motion/skeleton_map.cpp includes motion/builtin_maps.inc), so that the
+# library reads no data file at run time and the JSON files are the one
+# source. The order is select_skeleton_map's preference on a tie.
+set(_maps "")
+foreach(map cmu_motionbuilder cmu_daz deepmimic)
+  list(APPEND _maps ${PROJECT_SOURCE_DIR}/data/maps/${map}.json)
+endforeach()
+string(JOIN "|" _maps_arg ${_maps})
+set(_maps_inc ${CMAKE_CURRENT_BINARY_DIR}/generated/motion/builtin_maps.inc)
+add_custom_command(OUTPUT ${_maps_inc}
+  COMMAND ${CMAKE_COMMAND} -DFILES=${_maps_arg} -DOUTPUT=${_maps_inc} -P ${PROJECT_SOURCE_DIR}/cmake/embed_maps.cmake
+  DEPENDS ${_maps} ${PROJECT_SOURCE_DIR}/cmake/embed_maps.cmake
+  COMMENT "Embedding the skeleton maps of data/maps/"
+  VERBATIM)
+target_sources(pdtrack PRIVATE ${_maps_inc})
+target_include_directories(pdtrack PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(pdtrack PRIVATE PDTRACK_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PDTRACK_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pdtrack")
 set_target_properties(pdtrack PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME pdtrack)

@@ -41,7 +41,7 @@ TEST(SkeletonMaps, BuiltInMapsAreTheFilesInData) {
   for (const auto& t : texts) {
     SCOPED_TRACE(std::string(t.file_name));
     EXPECT_EQ(std::string(t.json_text), slurp(test::source_dir() / "data/maps" / t.file_name))
-        << "regenerate plugin/src/maps/*.inc (plugin/src/maps/README.md)";
+        << "the build embeds data/maps/ (plugin/CMakeLists.txt): rebuild";
     EXPECT_NO_THROW(parse_skeleton_map(t.json_text, t.file_name));
   }
 }

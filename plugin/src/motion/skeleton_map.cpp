@@ -1,10 +1,12 @@
 #include "motion/skeleton_map.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 
+#include "model/human_topology.hpp"
 #include "motion/text_file.hpp"
 
 namespace pdtrack {
@@ -45,10 +47,6 @@ std::vector<std::string> get_names(std::string_view source, const json& v, const
   return out;
 }
 
-bool is_leaf_body(int b) {
-  return b == head || b == left_hand || b == right_hand || b == left_foot || b == right_foot;
-}
-
 MapTip parse_tip(std::string_view source, const json& v, const std::string& where) {
   if (!v.is_object() || v.size() != 1)
     fail(source, where + ": expected one of {\"joint\": name}, {\"end_site\": name}, {\"offset\": [x, y, z]}");
@@ -74,16 +72,11 @@ MapTip parse_tip(std::string_view source, const json& v, const std::string& wher
   return tip;
 }
 
-// data/maps/*.json, verbatim (tests/test_motion_maps.cpp checks that they are equal).
-constexpr std::string_view cmu_motionbuilder_json =
-#include "maps/cmu_motionbuilder.inc"
-    ;
-constexpr std::string_view cmu_daz_json =
-#include "maps/cmu_daz.inc"
-    ;
-constexpr std::string_view deepmimic_json =
-#include "maps/deepmimic.inc"
-    ;
+// data/maps/*.json, verbatim, embedded at build time (plugin/CMakeLists.txt;
+// tests/test_motion_maps.cpp checks that they are equal).
+constexpr BuiltinMap builtin_maps[] = {
+#include "motion/builtin_maps.inc"
+};
 
 }  // namespace
 
@@ -117,9 +110,7 @@ SkeletonMap parse_skeleton_map(std::string_view text, std::string_view source) {
     fail(source, "field 'bodies': expected an object with an entry for each of the 18 bodies");
   const auto& bodies = j["bodies"];
   for (const auto& [key, value] : bodies.items()) {
-    bool known = false;
-    for (int b = 0; b < human_body_count; ++b) known = known || key == human_body_name(b);
-    if (!known) fail(source, "field 'bodies': unknown body '" + key + "' (expected the 18 body names, pelvis to right_foot)");
+    if (human_body_index(key) < 0) fail(source, "field 'bodies': unknown body '" + key + "' (expected the 18 body names, pelvis to right_foot)");
   }
   for (int b = 0; b < human_body_count; ++b) {
     const std::string name(human_body_name(b));
@@ -142,7 +133,7 @@ SkeletonMap parse_skeleton_map(std::string_view text, std::string_view source) {
     s.rotation = e.contains("rotation") ? get_string(source, e["rotation"], where + ".rotation") : s.origin.front();
     if (e.contains("merged")) s.merged = get_names(source, e["merged"], where + ".merged");
     if (e.contains("tip")) {
-      if (!is_leaf_body(b)) fail(source, where + ".tip: only the leaves (head, hands, feet) have a tip; the others end at their child");
+      if (!is_human_leaf(b)) fail(source, where + ".tip: only the leaves (head, hands, feet) have a tip; the others end at their child");
       s.tip = parse_tip(source, e["tip"], where + ".tip");
     }
   }
@@ -153,11 +144,7 @@ SkeletonMap load_skeleton_map(const std::filesystem::path& path) {
   return parse_skeleton_map(detail::read_text_file(path, size_t{1} << 20, "skeleton map"), path.string());
 }
 
-std::vector<BuiltinMap> builtin_skeleton_map_texts() {
-  return {{"cmu_motionbuilder.json", cmu_motionbuilder_json},
-          {"cmu_daz.json", cmu_daz_json},
-          {"deepmimic.json", deepmimic_json}};
-}
+std::vector<BuiltinMap> builtin_skeleton_map_texts() { return {std::begin(builtin_maps), std::end(builtin_maps)}; }
 
 std::vector<SkeletonMap> builtin_skeleton_maps() {
   std::vector<SkeletonMap> maps;
