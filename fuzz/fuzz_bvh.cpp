@@ -10,19 +10,45 @@
 
 using namespace pdtrack;
 
+namespace {
+
+void check_document(const BvhDocument& doc) {
+  PDTRACK_FUZZ_CHECK(!doc.joints.empty() && doc.frame_count >= 1);
+  PDTRACK_FUZZ_CHECK(doc.values.size() == static_cast<size_t>(doc.frame_count) * static_cast<size_t>(doc.channel_count()));
+  for (size_t j = 1; j < doc.joints.size(); ++j)
+    PDTRACK_FUZZ_CHECK(doc.joints[j].parent >= 0 && static_cast<size_t>(doc.joints[j].parent) < j);
+  for (double v : doc.values) PDTRACK_FUZZ_CHECK(std::isfinite(v));
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
+  // Read from the data (BvhReadOptions::frames_from_data): the same
+  // invariants, at most one warning, none when the Frames: line is right.
+  BvhReadOptions from_data;
+  from_data.frames_from_data = true;
+  BvhDocument lenient;
+  bool lenient_ok = true;
+  try {
+    lenient = parse_bvh(text, "fuzz.bvh", from_data);
+    check_document(lenient);
+    PDTRACK_FUZZ_CHECK(lenient.warnings.size() <= 1);
+  } catch (const std::runtime_error&) {
+    lenient_ok = false;
+  }
   BvhDocument doc;
   try {
     doc = parse_bvh(text, "fuzz.bvh");
   } catch (const std::runtime_error&) {
     return 0;  // rejected with a message: fine
   }
-  PDTRACK_FUZZ_CHECK(!doc.joints.empty() && doc.frame_count >= 1);
-  PDTRACK_FUZZ_CHECK(doc.values.size() == static_cast<size_t>(doc.frame_count) * static_cast<size_t>(doc.channel_count()));
-  for (size_t j = 1; j < doc.joints.size(); ++j)
-    PDTRACK_FUZZ_CHECK(doc.joints[j].parent >= 0 && static_cast<size_t>(doc.joints[j].parent) < j);
-  for (double v : doc.values) PDTRACK_FUZZ_CHECK(std::isfinite(v));
+  check_document(doc);
+  PDTRACK_FUZZ_CHECK(doc.warnings.empty());
+  // What the strict read accepts, the lenient one reads the same, silently.
+  PDTRACK_FUZZ_CHECK(lenient_ok && lenient.warnings.empty() && lenient.frame_count == doc.frame_count &&
+                     lenient.values.size() == doc.values.size() &&
+                     std::memcmp(lenient.values.data(), doc.values.data(), doc.values.size() * sizeof(double)) == 0);
 
   // What format_bvh writes, parse_bvh reads back to the same document.
   const std::string again_text = format_bvh(doc);

@@ -23,6 +23,7 @@ struct Options {
   double start_s = 0.0;
   double end_s = 1e300;
   bool keep_tpose = false;
+  bool frames_from_data = false;
   double unit_m = 0.0;
   // info
   bool json = false;
@@ -41,6 +42,7 @@ MotionOptions motion_options(const Options& o) {
   m.start_s = o.start_s;
   if (o.end_s < 1e300) m.end_s = o.end_s;
   m.drop_leading_tpose = !o.keep_tpose;
+  m.bvh_frames_from_data = o.frames_from_data;
   m.unit_m = o.unit_m;
   return m;
 }
@@ -83,7 +85,8 @@ nlohmann::json info_json(const RetargetedMotion& m) {
           {"subject", m.subject.name},
           {"mass_kg", m.subject.mass_kg},
           {"size_ratio", i.size_ratio},
-          {"segments", bodies}};
+          {"segments", bodies},
+          {"warnings", i.warnings}};
 }
 
 void print_info(const RetargetedMotion& m) {
@@ -104,6 +107,7 @@ void print_info(const RetargetedMotion& m) {
               i.duration_s, i.start_s, i.end_s);
   if (i.lowpass) std::printf("  low-pass         %.3f Hz Butterworth, forward-backward\n", i.lowpass_hz);
   else std::printf("  low-pass         off\n");
+  for (const std::string& w : i.warnings) std::printf("  warning          %s\n", w.c_str());
   std::printf("  subject          %s, %.2f kg (size ratio %.4f)\n\n", m.subject.name.c_str(), m.subject.mass_kg, i.size_ratio);
   std::printf("| # | body | driven by | length m |\n|---|---|---|---|\n");
   for (int b = 0; b < human_body_count; ++b)
@@ -151,6 +155,8 @@ void add_motion_options(CLI::App* sub, Options& o) {
   sub->add_option("--start", o.start_s, "Trim: start, seconds of the source clip");
   sub->add_option("--end", o.end_s, "Trim: end, seconds of the source clip");
   sub->add_flag("--keep-tpose", o.keep_tpose, "Keep a converter's leading T-pose frame (dropped by default)");
+  sub->add_flag("--frames-from-data", o.frames_from_data,
+                "A BVH whose Frames: line disagrees with its data: read the data, with a warning (default: refused)");
   sub->add_option("--unit", o.unit_m, "Metres per source unit (default: the map's, else detected)")->check(CLI::PositiveNumber);
 }
 

@@ -1,6 +1,7 @@
 #include "motion_inputs.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 namespace pdtrack::cli {
@@ -87,6 +88,7 @@ std::vector<Clip> load_clips(const std::vector<fs::path>& files, const InputOpti
     Clip c;
     c.name = f.filename().string();
     c.motion = load_motion(f, mo);
+    for (const std::string& w : c.motion.info.warnings) std::fprintf(stderr, "pdtrack: warning: %s\n", w.c_str());
     if (c.motion.frames.size() < 3)
       throw std::runtime_error(f.string() + ": fewer than 3 frames after trimming; nothing to track");
     clips.push_back(std::move(c));

@@ -37,7 +37,8 @@ struct InputOptions {
 std::vector<std::filesystem::path> expand_inputs(const std::vector<std::string>& args);
 
 // Loads every clip; throws on the first malformed file (naming it) so that a
-// partial set is never evaluated.
+// partial set is never evaluated. A clip's warnings (MotionInfo::warnings)
+// go to stderr, "pdtrack: warning: ...".
 std::vector<Clip> load_clips(const std::vector<std::filesystem::path>& files, const InputOptions& options);
 
 }  // namespace pdtrack::cli

@@ -119,7 +119,8 @@ nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector
                   {"steps", clip.motion.frames.size() - 1},
                   {"rate_hz", clip.motion.rate_hz},
                   {"source_frames", clip.motion.info.source_frames},
-                  {"source_rate_hz", clip.motion.info.source_rate_hz}});
+                  {"source_rate_hz", clip.motion.info.source_rate_hz},
+                  {"warnings", clip.motion.info.warnings}});
   auto where = [&](const MaxLocation& w) {
     return nlohmann::json{{"file", clips[w.clip].motion.info.source_file.string()},
                           {"body", std::string(human_body_name(w.body))},

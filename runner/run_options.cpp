@@ -35,6 +35,8 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
   sub.add_flag("--lowpass", o.lowpass, "Low-pass the capture at 6 Hz before resampling (the paper's processing)");
   sub.add_option("--start", o.start, "Trim: start (seconds, or frames with an f suffix; BVH default 0.1 s)");
   sub.add_option("--end", o.end, "Trim: end (seconds, or frames with an f suffix)");
+  sub.add_flag("--frames-from-data", o.frames_from_data,
+               "A BVH whose Frames: line disagrees with its data: read the data, with a warning (default: refused)");
   sub.add_option("--map", o.map_file, "Skeleton map file (default: chosen by joint names)");
   sub.add_option("--subject", o.subject_file, "Subject file for girths and widths (default: the built-in subject)");
   sub.add_flag("--force", o.force, "Overwrite existing output files");
@@ -86,6 +88,7 @@ InputOptions input_options(const RunOptions& o) {
   InputOptions in;
   in.motion.rate_hz = o.rate_hz;
   in.motion.lowpass = o.lowpass;
+  in.motion.bvh_frames_from_data = o.frames_from_data;
   in.motion.map_file = o.map_file;
   in.motion.subject_file = o.subject_file;
   in.start = parse_option("--start", [&] { return parse_time_point(o.start); });

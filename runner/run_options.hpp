@@ -20,6 +20,7 @@ struct RunOptions {
   std::string reference = "world", differences = "paper", velocity = "backward_difference";
   std::string start, end;  // trim: seconds ("1.5", "1.5s") or source frames ("12f")
   bool lowpass = false, force = false;
+  bool frames_from_data = false;  // MotionOptions::bvh_frames_from_data
   std::string map_file, subject_file;
   int threads = 0;  // 0: every core (default_thread_count)
 };

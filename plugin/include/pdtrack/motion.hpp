@@ -40,6 +40,9 @@ struct MotionInfo {
   std::vector<std::string> source_joint_names;  // the source skeleton, parents before children
   std::vector<int> source_joint_parents;        // -1 for the root
   std::array<std::string, human_body_count> body_source{};  // what drives each body, e.g. "Hips", "synthesised"
+  // What the importer read past, each "source:line: what" (e.g. a BVH
+  // Frames: line the data disagrees with, MotionOptions::bvh_frames_from_data).
+  std::vector<std::string> warnings;
 };
 
 struct MotionOptions {
@@ -54,6 +57,10 @@ struct MotionOptions {
   bool drop_leading_tpose = true;          // drop a converter's T-pose frame 0 (a jump to frame 1) and its blend frames
   double unit_m = 0.0;                     // metres per source unit; 0: the map's, else detected
   std::string format;                      // "bvh", "deepmimic", "keyframes"; empty: from the content
+  // A BVH whose Frames: line disagrees with the frame lines that follow it:
+  // refused (false, the default), or read as the data holds with a warning
+  // naming both counts in MotionInfo::warnings (true).
+  bool bvh_frames_from_data = false;
 };
 
 struct RetargetedMotion {

@@ -64,9 +64,9 @@ class Reader {
  public:
   Reader(std::string_view text, std::string_view source) : text_(text), source_(source) {}
 
-  [[noreturn]] void fail(int line, const std::string& what) const {
-    throw std::runtime_error(std::string(source_) + ":" + std::to_string(line) + ": " + what);
-  }
+  // "source:line: ", the start of every message about that line.
+  std::string where(int line) const { return std::string(source_) + ":" + std::to_string(line) + ": "; }
+  [[noreturn]] void fail(int line, const std::string& what) const { throw std::runtime_error(where(line) + what); }
   [[noreturn]] void fail_here(const std::string& what) const { fail(line_, what); }
 
   // Next token of the hierarchy ('{' and '}' are tokens of their own); empty at the end.
@@ -318,17 +318,51 @@ std::string_view header_value(Reader& r, std::string_view key, int& line) {
   return v;
 }
 
-void parse_motion(Reader& r, BvhDocument& doc) {
-  int line = 0;
-  const std::string_view frames_tok = header_value(r, "Frames:", line);
+// One frame's line: exactly the channel count of numbers, appended to values.
+void parse_frame_line(Reader& r, std::string_view l, int line, long long f, int per_frame, std::vector<double>& values) {
+  std::string why;
+  int count = 0;
+  size_t i = 0;
+  while (true) {
+    while (i < l.size() && is_space(l[i])) ++i;
+    if (i >= l.size()) break;
+    size_t e = i;
+    while (e < l.size() && !is_space(l[e])) ++e;
+    if (count >= per_frame) {
+      // Count them all for the message.
+      int extra = 0;
+      for (size_t j = i; j < l.size();) {
+        while (j < l.size() && is_space(l[j])) ++j;
+        if (j >= l.size()) break;
+        ++extra;
+        while (j < l.size() && !is_space(l[j])) ++j;
+      }
+      r.fail(line, "frame " + std::to_string(f) + " has " + std::to_string(per_frame + extra) + " values, expected " +
+                       std::to_string(per_frame));
+    }
+    double v = 0;
+    if (!parse_number(l.substr(i, e - i), v, why))
+      r.fail(line, "frame " + std::to_string(f) + ", value " + std::to_string(count + 1) + ": " + why);
+    values.push_back(v);
+    ++count;
+    i = e;
+  }
+  if (count != per_frame)
+    r.fail(line, "frame " + std::to_string(f) + " has " + std::to_string(count) + " values, expected " +
+                     std::to_string(per_frame));
+}
+
+void parse_motion(Reader& r, BvhDocument& doc, const BvhReadOptions& options) {
+  int frames_line = 0, line = 0;
+  const std::string_view frames_tok = header_value(r, "Frames:", frames_line);
   long long frames = -1;
   const auto fr = std::from_chars(frames_tok.data(), frames_tok.data() + frames_tok.size(), frames);
   if (frames_tok.empty() || fr.ptr != frames_tok.data() + frames_tok.size() || fr.ec != std::errc() || frames < 0)
-    r.fail(line, "Frames: expected a whole number of frames, got " + quote_token(frames_tok));
+    r.fail(frames_line, "Frames: expected a whole number of frames, got " + quote_token(frames_tok));
   if (frames > bvh_max_frames)
-    r.fail(line, "Frames: " + std::to_string(frames) + " is more than the " + std::to_string(bvh_max_frames) +
-                     " this importer accepts");
-  if (frames < 1) r.fail(line, "Frames: 0: the file has no motion");
+    r.fail(frames_line, "Frames: " + std::to_string(frames) + " is more than the " + std::to_string(bvh_max_frames) +
+                            " this importer accepts");
+  if (frames < 1) r.fail(frames_line, "Frames: 0: the file has no motion");
   const std::string_view time_tok = header_value(r, "Frame Time:", line);
   std::string why;
   double dt = 0;
@@ -336,49 +370,32 @@ void parse_motion(Reader& r, BvhDocument& doc) {
   if (!(dt >= 1e-5 && dt <= 10.0))
     r.fail(line, "Frame Time: expected seconds per frame between 1e-05 and 10, got " + std::string(time_tok));
   doc.frame_time_s = dt;
-  doc.frame_count = static_cast<int>(frames);
 
   const int per_frame = doc.channel_count();
   // Reserve only what the text can hold: a lying Frames: line cannot force a huge allocation.
   const auto declared = static_cast<size_t>(frames) * static_cast<size_t>(per_frame);
   doc.values.reserve(std::min(declared, size_t{1} << 24));
+  // Strict: exactly `frames` lines. From the data: every line there is.
+  const bool from_data = options.frames_from_data;
   std::string_view l;
-  for (long long f = 0; f < frames; ++f) {
-    if (!r.next_line(l, line))
+  long long f = 0;
+  for (; from_data || f < frames; ++f) {
+    if (!r.next_line(l, line)) {
+      if (from_data) break;
       r.fail(r.line(), "the file ends after " + std::to_string(f) + " of the " + std::to_string(frames) +
                            " frames declared (truncated?)");
-    int count = 0;
-    size_t i = 0;
-    while (true) {
-      while (i < l.size() && is_space(l[i])) ++i;
-      if (i >= l.size()) break;
-      size_t e = i;
-      while (e < l.size() && !is_space(l[e])) ++e;
-      if (count >= per_frame) {
-        // Count them all for the message.
-        int extra = 0;
-        for (size_t j = i; j < l.size();) {
-          while (j < l.size() && is_space(l[j])) ++j;
-          if (j >= l.size()) break;
-          ++extra;
-          while (j < l.size() && !is_space(l[j])) ++j;
-        }
-        r.fail(line, "frame " + std::to_string(f) + " has " + std::to_string(per_frame + extra) + " values, expected " +
-                         std::to_string(per_frame));
-      }
-      double v = 0;
-      if (!parse_number(l.substr(i, e - i), v, why))
-        r.fail(line, "frame " + std::to_string(f) + ", value " + std::to_string(count + 1) + ": " + why);
-      doc.values.push_back(v);
-      ++count;
-      i = e;
     }
-    if (count != per_frame)
-      r.fail(line, "frame " + std::to_string(f) + " has " + std::to_string(count) + " values, expected " +
-                       std::to_string(per_frame));
+    if (f >= bvh_max_frames)
+      r.fail(line, "more than the " + std::to_string(bvh_max_frames) + " frames this importer accepts");
+    parse_frame_line(r, l, line, f, per_frame, doc.values);
   }
-  if (r.next_line(l, line))
+  if (!from_data && r.next_line(l, line))
     r.fail(line, "more data after the " + std::to_string(frames) + " frames declared by 'Frames:'");
+  if (f == 0) r.fail(r.line(), "the file ends before the first of the " + std::to_string(frames) + " frames declared");
+  if (f != frames)
+    doc.warnings.push_back(r.where(frames_line) + "'Frames: " + std::to_string(frames) + "' but the data holds " +
+                           std::to_string(f) + " frames; read " + std::to_string(f));
+  doc.frame_count = static_cast<int>(f);
 }
 
 void append_number(std::string& out, double v) {
@@ -407,19 +424,19 @@ int BvhDocument::channel_count() const {
   return n;
 }
 
-BvhDocument parse_bvh(std::string_view text, std::string_view source_name) {
+BvhDocument parse_bvh(std::string_view text, std::string_view source_name, const BvhReadOptions& options) {
   if (text.size() > bvh_max_text_bytes)
     throw std::runtime_error(std::string(source_name) + ": larger than the " + std::to_string(bvh_max_text_bytes) +
                              " bytes this importer accepts");
   Reader r(text, source_name);
   BvhDocument doc;
   parse_hierarchy(r, doc);
-  parse_motion(r, doc);
+  parse_motion(r, doc, options);
   return doc;
 }
 
-BvhDocument load_bvh(const std::filesystem::path& path) {
-  return parse_bvh(detail::read_text_file(path, bvh_max_text_bytes, "BVH file"), path.string());
+BvhDocument load_bvh(const std::filesystem::path& path, const BvhReadOptions& options) {
+  return parse_bvh(detail::read_text_file(path, bvh_max_text_bytes, "BVH file"), path.string(), options);
 }
 
 std::string format_bvh(const BvhDocument& doc) {

@@ -32,6 +32,7 @@ struct BvhDocument {
   double frame_time_s = 0.0;
   int frame_count = 0;
   std::vector<double> values;  // frame-major, channel_count() per frame, as written (degrees, file units)
+  std::vector<std::string> warnings;  // "source:line: ..." (a Frames: line read past: BvhReadOptions)
 
   int channel_count() const;
 };
@@ -41,8 +42,15 @@ inline constexpr int bvh_max_joints = 10000;
 inline constexpr int bvh_max_frames = 10'000'000;
 inline constexpr size_t bvh_max_text_bytes = size_t{1} << 31;
 
-BvhDocument parse_bvh(std::string_view text, std::string_view source_name);
-BvhDocument load_bvh(const std::filesystem::path& path);
+struct BvhReadOptions {
+  // A `Frames:` line that disagrees with the number of frame lines that
+  // follow it: false, refused (source:line: truncated, or more data); true,
+  // every frame line is read and a warning names both counts.
+  bool frames_from_data = false;
+};
+
+BvhDocument parse_bvh(std::string_view text, std::string_view source_name, const BvhReadOptions& options = {});
+BvhDocument load_bvh(const std::filesystem::path& path, const BvhReadOptions& options = {});
 
 // Text of a BVH file (LF, tabs, shortest round-trip numbers). The joints must
 // be in a depth-first pre-order, as parse_bvh gives them.

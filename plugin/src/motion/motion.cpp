@@ -203,7 +203,9 @@ RetargetedMotion load_motion_text(std::string_view text_in, std::string_view sou
   const Subject base = o.subject_file.empty() ? default_subject() : load_subject(o.subject_file);
   RetargetedMotion m;
   if (format == "bvh") {
-    m = from_clip(source_clip_from_bvh(parse_bvh(text, source), source), source, o, base);
+    const BvhDocument doc = parse_bvh(text, source, {.frames_from_data = o.bvh_frames_from_data});
+    m = from_clip(source_clip_from_bvh(doc, source), source, o, base);
+    m.info.warnings = doc.warnings;
   } else if (format == "deepmimic") {
     m = from_clip(parse_deepmimic(text, source), source, o, base);
   } else if (format == "keyframes") {
