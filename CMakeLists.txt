@@ -22,7 +22,9 @@ if(PDTRACK_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-include(cmake/Dependencies.cmake)
+# Debian packages only, one folder each: third_party/README.md.
+include(third_party/dependencies.cmake)
+pdtrack_require(bullet glm nlohmann_json)  # the library's, at the top: its users link them too
 if(PDTRACK_BUILD_TESTS)
   enable_testing()  # before any subdirectory registers tests (sandbox/, bench/)
 endif()
@@ -33,8 +35,8 @@ if(PDTRACK_BUILD_RUNNER)
 endif()
 
 if(PDTRACK_BUILD_SANDBOX STREQUAL "AUTO")
-  find_package(glfw3 CONFIG QUIET)
-  if(glfw3_FOUND)
+  pdtrack_find_optional(_pdtrack_no_glfw glfw)
+  if(NOT _pdtrack_no_glfw)
     set(_pdtrack_sandbox ON)
   else()
     set(_pdtrack_sandbox OFF)
@@ -49,6 +51,9 @@ endif()
 
 if(PDTRACK_BUILD_TESTS)
   add_subdirectory(tests)
+  # The one list of Debian packages (the third_party READMEs) reads: every
+  # dependency folder names its packages.
+  add_test(NAME third_party_package_list COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install-deps.sh --list)
 endif()
 if(PDTRACK_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

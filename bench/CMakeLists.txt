@@ -3,7 +3,7 @@
 # once as a smoke test of the harness (not of speed). The Pinocchio
 # comparison lives in bench/pinocchio/ and is built only by
 # tools/pinocchio_bench.sh, since nothing here may depend on PyPI.
-find_package(benchmark REQUIRED)
+pdtrack_require(benchmark)
 
 add_library(pdtrack_bench_support STATIC bench_support.cpp)
 target_include_directories(pdtrack_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,5 +1,5 @@
 # The pdtrack library: no window, no GL. Depends on Bullet (double), GLM and
-# header-only nlohmann-json.
+# header-only nlohmann-json (third_party/).
 #
 # Two faces (docs/conventions.md):
 #  - include/pdtrack/: the public headers a game includes (installed);

@@ -1,6 +1,5 @@
-find_package(CLI11 CONFIG REQUIRED)
-find_package(OpenEXR CONFIG REQUIRED)
-find_package(Threads REQUIRED)
+pdtrack_require(cli11 openexr nlohmann_json)
+find_package(Threads REQUIRED)  # the system's (libc), no package
 include(GNUInstallDirs)
 file(GLOB RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pdtrack_cli ${RUNNER_SOURCES})

@@ -1,23 +1,10 @@
 # pdtrack-sandbox: the GLFW / OpenGL 3.3 core / Dear ImGui demo (docs/sandbox.md).
 # Depends on the library, never the reverse: nothing here leaks GL into pdtrack.
-find_package(PkgConfig REQUIRED)
-find_package(glfw3 CONFIG QUIET)
-find_package(CLI11 CONFIG QUIET)
-find_package(OpenEXR CONFIG QUIET)
-pkg_check_modules(SANDBOX_EPOXY QUIET IMPORTED_TARGET epoxy)
-# imgui.pc pulls in stb (libstb), which also gives us stb_image_write / stb_image.
-pkg_check_modules(SANDBOX_IMGUI QUIET IMPORTED_TARGET imgui)
-pkg_check_modules(SANDBOX_STB QUIET IMPORTED_TARGET stb)
-
-set(_sandbox_missing "")
-foreach(dep glfw3 CLI11 OpenEXR SANDBOX_EPOXY SANDBOX_IMGUI SANDBOX_STB)
-  if(NOT ${dep}_FOUND)
-    list(APPEND _sandbox_missing ${dep})
-  endif()
-endforeach()
+# imgui.pc pulls in stb, which also gives us stb_image_write / stb_image.
+pdtrack_find_optional(_sandbox_missing glfw cli11 openexr epoxy imgui stb)
 if(_sandbox_missing)
   if(PDTRACK_BUILD_SANDBOX STREQUAL "ON")
-    message(FATAL_ERROR "pdtrack-sandbox: missing ${_sandbox_missing} (tools/install-deps.sh installs them)")
+    message(FATAL_ERROR "pdtrack-sandbox: missing ${_sandbox_missing} (third_party/<name>/README.md; tools/install-deps.sh installs them)")
   endif()
   message(STATUS "pdtrack: sandbox not built, missing ${_sandbox_missing}")
   return()
@@ -36,7 +23,7 @@ add_library(pdtrack_sandbox_core STATIC
   src/simulation.cpp)
 target_include_directories(pdtrack_sandbox_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(pdtrack_sandbox_core PRIVATE -Wall -Wextra)
-target_link_libraries(pdtrack_sandbox_core PUBLIC pdtrack::internal PkgConfig::SANDBOX_STB OpenEXR::OpenEXR)
+target_link_libraries(pdtrack_sandbox_core PUBLIC pdtrack::internal PkgConfig::STB OpenEXR::OpenEXR)
 # The library keeps PDTRACK_DATA_DIR private: the sandbox names its own
 # default data folder (overridden at run time by --data DIR).
 target_compile_definitions(pdtrack_sandbox_core PUBLIC PDTRACK_SANDBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -55,7 +42,7 @@ add_executable(pdtrack_sandbox
 set_target_properties(pdtrack_sandbox PROPERTIES OUTPUT_NAME pdtrack-sandbox
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_options(pdtrack_sandbox PRIVATE -Wall -Wextra)
-target_link_libraries(pdtrack_sandbox PRIVATE pdtrack_sandbox_core glfw PkgConfig::SANDBOX_EPOXY PkgConfig::SANDBOX_IMGUI CLI11::CLI11)
+target_link_libraries(pdtrack_sandbox PRIVATE pdtrack_sandbox_core glfw PkgConfig::EPOXY PkgConfig::IMGUI CLI11::CLI11)
 install(TARGETS pdtrack_sandbox RUNTIME DESTINATION bin)
 
 if(PDTRACK_BUILD_TESTS)

@@ -1,6 +1,4 @@
-find_package(GTest REQUIRED)
-find_package(OpenEXR CONFIG REQUIRED)
-include(GoogleTest)
+pdtrack_require(googletest openexr)
 
 # Where the tests find ../shared/ (mocap, docs) at run time; they skip with a
 # message when it is absent.

@@ -3,22 +3,40 @@
 # does nothing when all are present. Needs root (or sudo) only to install.
 #   tools/install-deps.sh            build + tests (+ sandbox)
 #   tools/install-deps.sh --fuzz     also clang for the fuzzers
+#   tools/install-deps.sh --list     print the packages, install nothing
+#
+# The one list: each third_party/<dependency>/README.md names its packages
+# on its "Debian packages:" line ("Debian packages (--fuzz):" for the
+# fuzzers'), which this script reads (third_party/README.md).
 set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-packages=(
-  build-essential cmake ninja-build pkg-config
-  libbullet-dev libbullet-extras-dev libglm-dev nlohmann-json3-dev libcli11-dev
-  libopenexr-dev libgtest-dev libbenchmark-dev
-  libglfw3-dev libepoxy-dev libimgui-dev libstb-dev
-  xvfb xauth libgl1-mesa-dri
-  python3
-)
+# The packages the READMEs name on their lines starting "$1: ", one a line.
+packages_named() {
+  sed -n "s/^$1: //p" "$root"/third_party/*/README.md | tr -d '`' | tr ' ' '\n' | sed '/^$/d'
+}
+
+# Every dependency folder names its packages (one list, no folder left out).
+for dir in "$root"/third_party/*/; do
+  if ! grep -q "^Debian packages\( (--fuzz)\)\?: " "$dir/README.md" 2>/dev/null; then
+    echo "install-deps: ${dir#"$root"/}README.md has no 'Debian packages:' line" >&2
+    exit 2
+  fi
+done
+
+mapfile -t packages < <(packages_named "Debian packages")
+list=0
 for arg in "$@"; do
   case "$arg" in
-    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    --fuzz) mapfile -t -O "${#packages[@]}" packages < <(packages_named "Debian packages (--fuzz)") ;;
+    --list) list=1 ;;
     *) echo "install-deps: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
+if [ $list -eq 1 ]; then
+  printf '%s\n' "${packages[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,7 @@
 # Sandbox tests. The core test needs no display; the others run the real
 # program in a real window under Xvfb (software GL) and check what it wrote
 # with pdtrack-sandbox-check. Kept short: 640x360, few frames.
-find_package(GTest REQUIRED)
+pdtrack_require(googletest)
 
 add_executable(test_sandbox_core test_sandbox_core.cpp)
 target_compile_options(test_sandbox_core PRIVATE -Wall -Wextra)
@@ -12,8 +12,8 @@ add_executable(pdtrack_sandbox_check check_capture.cpp)
 target_compile_options(pdtrack_sandbox_check PRIVATE -Wall -Wextra)
 target_link_libraries(pdtrack_sandbox_check PRIVATE pdtrack_sandbox_core)
 
-find_program(XVFB_RUN xvfb-run)
-if(NOT XVFB_RUN)
+pdtrack_find_optional(_no_xvfb xvfb)  # XVFB_RUN
+if(_no_xvfb)
   message(STATUS "pdtrack: xvfb-run not found, the sandbox's window tests are not registered")
   return()
 endif()
