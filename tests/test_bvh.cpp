@@ -1,11 +1,10 @@
 // BVH import: a file written from a known synthetic skeleton and motion
-// imports back to the same world joint positions (issue 3, "Must show"),
+// imports back to the same world joint positions,
 // through the parser alone and through load_motion's retargeting; real-file
 // details (CRLF, `.5`, exponents, any channel order, zero offsets).
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -325,16 +324,15 @@ TEST(Bvh, RealFileDetails) {
   EXPECT_EQ(d.values, (std::vector<double>{1, 2, 3, 0.5, -0.5, 0.5}));
 }
 
-TEST(Bvh, SharedClipsParseQuickly) {
+// The largest shared clip (3.5 MB) parses whole: every frame, every channel,
+// every joint. How fast is bench/bench_bvh.cpp's to show.
+TEST(Bvh, TheLargestSharedClipParsesWhole) {
   PDTRACK_REQUIRE_SHARED();
-  // The largest clip (3.5 MB, 2750 frames x 132 values): linear-time parsing.
-  const auto t0 = std::chrono::steady_clock::now();
   const BvhDocument d = load_bvh(test::shared_dir() / "mocap/cmu/135_03.bvh");
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(d.frame_count, 2750);
   EXPECT_EQ(d.channel_count(), 132);
   EXPECT_EQ(d.joints.size(), 43u);
-  EXPECT_LT(s, 2.0);
+  EXPECT_EQ(d.values.size(), 2750u * 132u);
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) 
   return m;
 }
 
-// The acceptance test: on 100+ random states and accelerations,
+// On 100+ random states and accelerations,
 // applying our torques through Bullet's articulated-body algorithm gives back
 // the desired accelerations to 1e-8.
 TEST(Dynamics, RneaTorquesReproduceAccelerationsThroughBulletForwardDynamics) {

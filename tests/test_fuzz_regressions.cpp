@@ -9,6 +9,7 @@
 // checking the fuzzers' size limits).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -232,14 +233,20 @@ TEST(FuzzSeeds, SubjectSeedsBuildModelsOrAreRefusedByTheModel) {
   }
 }
 
+// The skeleton-map corpus is the built-in maps, byte for byte: one seed
+// file per built-in map, named as it ships in data/maps/, with its text.
 TEST(FuzzSeeds, SkeletonMapSeedsAreTheBuiltInMaps) {
-  const auto builtin = builtin_skeleton_map_texts();
-  const auto files = seeds("skeleton_map");
-  ASSERT_EQ(files.size(), builtin.size());
-  for (const auto& f : files) {
-    const SkeletonMap m = parse_skeleton_map(read(f), f.string());
-    EXPECT_FALSE(m.name.empty()) << f;
+  std::vector<std::string> builtin_names, seed_names;
+  for (const auto& b : builtin_skeleton_map_texts()) {
+    builtin_names.emplace_back(b.file_name);
+    const fs::path f = test::source_dir() / "fuzz/corpus/skeleton_map" / b.file_name;
+    ASSERT_TRUE(fs::exists(f)) << f << ": no seed for the built-in map";
+    EXPECT_EQ(read(f), std::string(b.json_text)) << f << " differs from the built-in map";
+    EXPECT_FALSE(parse_skeleton_map(read(f), f.string()).name.empty()) << f;
   }
+  for (const auto& f : seeds("skeleton_map")) seed_names.push_back(f.filename().string());
+  std::sort(builtin_names.begin(), builtin_names.end());
+  EXPECT_EQ(seed_names, builtin_names) << "a seed that is not a built-in map, or one missing";
 }
 
 }  // namespace

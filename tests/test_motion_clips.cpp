@@ -1,5 +1,4 @@
-// Every clip in ../shared/mocap loads and retargets consistently (issue 3,
-// "Must show"): frame counts and durations match the files, the joint
+// Every clip in ../shared/mocap loads and retargets consistently: frame counts and durations match the files, the joint
 // offsets hold to 1e-9 m on every frame at original dimensions, and the
 // model's body origins reproduce the captured joint positions where the map
 // is exact.

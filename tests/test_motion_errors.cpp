@@ -1,6 +1,6 @@
 // Malformed input is refused with an error naming the file, the line (BVH)
-// or the frame and field (JSON), and what was expected; never a crash
-// (issue 3, "Must show": a table of malformed inputs, each with its exact error).
+// or the frame and field (JSON), and what was expected; never a crash: a
+// table of malformed inputs, each with its exact error.
 #include <gtest/gtest.h>
 
 #include <functional>

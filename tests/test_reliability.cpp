@@ -1,5 +1,5 @@
 // The tracker's divergence guard, its torque limit and run-to-run determinism
-// (issue 8, docs/reliability.md). Every test here can fail: a NaN that
+// (docs/reliability.md). Every test here can fail: a NaN that
 // reached Bullet shows up as a non-finite state read back after the step.
 #include <gtest/gtest.h>
 

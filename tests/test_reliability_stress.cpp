@@ -1,4 +1,4 @@
-// `pdtrack stress`, short (issue 8): two real clips at 2x speed, a 500 N push
+// `pdtrack stress`, short: two real clips at 2x speed, a 500 N push
 // on the thorax, 1% garbage frames, both; no non-finite value anywhere, the
 // guard catches the corrupt frames, every disturbance recovers. The full run
 // over ../shared/mocap is tools/stress.sh (docs/reliability.md).

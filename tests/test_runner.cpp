@@ -1,4 +1,7 @@
-// `pdtrack eval` end to end on a short real clip (issue 5's "Must show").
+// `pdtrack eval` and `pdtrack sweep` end to end on a short real clip: the
+// JSON's counts and ratios, results independent of the thread count, the
+// OpenEXR maps against the CSV, beta = 0 giving World, output files never
+// overwritten silently, a malformed motion refused with nothing reported.
 #include <gtest/gtest.h>
 
 #include <OpenEXR/ImfArray.h>

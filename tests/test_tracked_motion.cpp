@@ -82,20 +82,54 @@ TEST(TrackedMotion, AMotionPreparedForAnotherGravityIsRefused) {
   EXPECT_NO_THROW(Tracker(moon, prepare_motion(motion, lunar)));
 }
 
-TEST(TrackedMotion, EveryFrameIsCheckedOnceAtBuild) {
+// The guard's verdict on every desired frame is made when the motion is
+// built and kept with it: a NaN in one frame's rotation spoils exactly the
+// frames whose sample reads it (with the paper's forward differences, its
+// own pose and velocity, the velocity of the frame before, and the
+// accelerations of the two before that), each named with what is wrong; a
+// motion with no frame left to track is refused at build; and a tracker
+// running the clip holds its target on exactly those frames, once each.
+TEST(TrackedMotion, TheGuardsVerdictOnEveryFrameIsMadeAtBuild) {
   RetargetedMotion motion = test::synthetic_motion(1.0);
   motion.frames[40].rotation[6].x = std::numeric_limits<double>::quiet_NaN();  // the left forearm
-  const TrackedMotion prepared(motion);
-  int invalid = 0;
-  for (int n = 0; n < prepared.trajectory().frame_count(); ++n) invalid += prepared.frame_valid(n) ? 0 : 1;
-  // The NaN spoils its frame and, through the differences, the velocities
-  // and accelerations of its neighbours.
-  EXPECT_GE(invalid, 1);
-  EXPECT_FALSE(prepared.frame_valid(40));
-  EXPECT_NE(prepared.frame_problem(40).find("target rotation[6] = (nan"), std::string::npos) << prepared.frame_problem(40);
-  EXPECT_EQ(prepared.frame_problem(0), "");
-  EXPECT_TRUE(prepared.frame_valid(prepared.nearest_valid_frame(40)));
-  EXPECT_EQ(prepared.nearest_valid_frame(0), 0);
+  const auto prepared = prepare_motion(motion);
+  std::vector<int> invalid;
+  for (int n = 0; n < prepared->frame_count(); ++n) {
+    if (!prepared->frame_valid(n)) invalid.push_back(n);
+    EXPECT_EQ(prepared->frame_valid(n), prepared->frame_problem(n).empty()) << n;
+  }
+  EXPECT_EQ(invalid, (std::vector<int>{38, 39, 40}));
+  EXPECT_NE(prepared->frame_problem(40).find("target rotation[6] = (nan"), std::string::npos) << prepared->frame_problem(40);
+  EXPECT_NE(prepared->frame_problem(39).find("velocity"), std::string::npos) << prepared->frame_problem(39);
+  EXPECT_NE(prepared->frame_problem(38).find("acceleration"), std::string::npos) << prepared->frame_problem(38);
+  EXPECT_EQ(prepared->nearest_valid_frame(39), 41);  // the later one on a tie
+  EXPECT_EQ(prepared->nearest_valid_frame(38), 37);
+  EXPECT_EQ(prepared->nearest_valid_frame(0), 0);
+
+  // Aligned differences read the frame after instead: 39 (acceleration), 40, 41 (velocity).
+  TrackedMotionOptions aligned;
+  aligned.differences = Differences::aligned;
+  const TrackedMotion prepared_aligned(motion, aligned);
+  invalid.clear();
+  for (int n = 0; n < prepared_aligned.frame_count(); ++n)
+    if (!prepared_aligned.frame_valid(n)) invalid.push_back(n);
+  EXPECT_EQ(invalid, (std::vector<int>{39, 40, 41}));
+
+  RetargetedMotion all_bad = motion;
+  for (State& s : all_bad.frames) s.rotation[6].x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(TrackedMotion{all_bad}, std::invalid_argument);
+
+  PhysicsWorld world;
+  std::vector<std::string> log;
+  Tracker tracker(world, prepared, TrackerSettings{}, [&log](const std::string& line) { log.push_back(line); });
+  while (!tracker.finished()) world.step();
+  EXPECT_EQ(tracker.status().held_targets, 3);
+  EXPECT_EQ(tracker.status().divergence_events, 3);
+  EXPECT_EQ(tracker.status().resets, 0);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_NE(log[0].find("frame 38"), std::string::npos) << log[0];
+  EXPECT_NE(log[2].find("frame 40"), std::string::npos) << log[2];
+  EXPECT_NE(log[2].find("holding the target of frame 37"), std::string::npos) << log[2];
 }
 
 // A non-looping clip that ends in mid-swing: after its last frame the

@@ -1,5 +1,8 @@
-// Computed-torque tracking closes the loop (issue 2) and each error method
-// tracks without diverging (issue 4), on synthetic joint-space motion.
+// Computed-torque tracking (eq. 11 with our RNEA, through Bullet) on synthetic
+// joint-space motion: it stays on a smooth trajectory of all 57 DOF, tracks
+// exactly with aligned differences, decays an offset as a critically damped
+// system, takes live setting changes, and each error method tracks at both
+// scales without diverging.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Closed loop on real motion capture (issue 4): every method tracks a
+// Closed loop on real motion capture: every method tracks a
 // retargeted CMU clip at original dimensions without diverging, and recovers
 // from a 20-degree offset at a shoulder.
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // The desired motion's finite differences (paper eq. 13; trajectory.hpp)
 // reproduce analytic velocities and accelerations of a synthetic rotation and
 // translation to the expected order of accuracy, in the joint-space and the
-// world forms, for both difference schemes (issue 3, "Must show").
+// world forms, for both difference schemes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
