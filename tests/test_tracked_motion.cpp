@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pdtrack/tracker.hpp"
+#include "closed_forms.hpp"
 #include "synthetic_motion.hpp"
 #include "math/rotation.hpp"
 #include "control/trajectory.hpp"
@@ -54,6 +55,30 @@ TEST(TrackedMotion, SharedAndOwnMotionsGiveBitIdenticalCharacters) {
   for (size_t k = 0; k < shared.size(); ++k) {
     EXPECT_EQ(snapshot(*shared[k]), snapshot(*own[k])) << "character " << k;
     EXPECT_EQ(shared[k]->status().divergence_events, 0);
+  }
+}
+
+// The desired motion stays that of the original dimensions whatever the
+// simulated model's scale (the paper's Table 2): the trajectory's world
+// poses are its own model's forward kinematics, worked out here body by
+// body, and Linear Compensation's d_i are that model's lengths.
+TEST(TrackedMotion, TheTrajectoryIsTheOriginalModelsAtEveryScale) {
+  const RetargetedMotion motion = test::synthetic_motion(0.5);
+  TrackedMotionOptions options;
+  options.scale = 1.1;
+  const TrackedMotion prepared(motion, options);
+  const Model& original = prepared.trajectory_model();
+  const Model& scaled = prepared.simulated_model();
+  for (int n = 0; n < prepared.frame_count(); n += 7) {
+    const test::Kinematics k = test::kinematics(original, motion.frames[static_cast<size_t>(n)]);
+    const auto poses = prepared.trajectory().sample(n).poses;
+    for (int i = 0; i < original.body_count(); ++i)
+      EXPECT_LT(test::max_difference(poses[static_cast<size_t>(i)].origin_world_m, k.p[static_cast<size_t>(i)]), 1e-12)
+          << "frame " << n << ", body " << i;
+  }
+  for (int i = 0; i < original.body_count(); ++i) {
+    EXPECT_EQ(prepared.trajectory().length_m(i), original.body(i).length_m) << i;
+    EXPECT_DOUBLE_EQ(scaled.body(i).length_m, 1.1 * original.body(i).length_m) << i;
   }
 }
 

@@ -54,8 +54,8 @@ TEST(Tracking, ComputedTorqueStaysOnASmoothTrajectoryOfAll57Dof) {
   // The paper's forward differences lead the target by half a tick and the
   // backward-differenced measurement lags by another half: for swings of
   // 0.5 rad at up to 1.2 Hz the steady error is ~ (kv h thetaddot_max)/kp ~ 0.02-0.03 rad.
-  EXPECT_LT(worst.rotation_rad, 0.05);
-  EXPECT_LT(worst.root_m, 0.01);
+  EXPECT_LT(worst.rotation_rad, 0.05);  // 0.031 measured
+  EXPECT_LT(worst.root_m, 0.0015);      // 0.6 mm measured
 }
 
 // With differences aligned to Bullet's semi-implicit Euler step and the
@@ -71,8 +71,8 @@ TEST(Tracking, AlignedDifferencesTrackExactly) {
   std::printf("aligned: max joint error %.3g rad, max root error %.3g m\n", worst.rotation_rad, worst.root_m);
   EXPECT_LT(worst.rotation_rad, 1e-9);
   // Bullet integrates the base's centre of mass, not the root origin whose
-  // acceleration we command: a sub-millimetre discretisation residual.
-  EXPECT_LT(worst.root_m, 1e-3);
+  // acceleration we command: a sub-millimetre discretisation residual (0.24 mm measured).
+  EXPECT_LT(worst.root_m, 5e-4);
 }
 
 // From a still pose with one joint displaced, the error decays as the
@@ -160,7 +160,7 @@ TEST_P(EveryMethod, TracksSyntheticMotionWithoutDivergingAtBothScales) {
                 worst_cm);
     EXPECT_EQ(tracker.status().divergence_events, 0);
     EXPECT_TRUE(std::isfinite(worst_cm));
-    EXPECT_LT(worst_cm, scale == 1.0 ? 5.0 : 30.0);
+    EXPECT_LT(worst_cm, scale == 1.0 ? 5.0 : 15.0);  // 2.8-3.2 cm and 8.3-8.7 cm measured
   }
 }
 

@@ -44,9 +44,13 @@ TEST_P(RealClip, TracksTheWholeClipWithBoundedError) {
               stats.all.max_angular_deg, stats.all.max_linear_cm, stats.all.n);
   EXPECT_EQ(tracker.status().divergence_events, 0);
   EXPECT_TRUE(std::isfinite(stats.all.sum_angular_deg) && std::isfinite(stats.all.sum_linear_cm));
-  EXPECT_LT(stats.all.mean_linear_cm(), 2.0);
-  EXPECT_LT(stats.all.max_linear_cm, 20.0);
-  EXPECT_LT(stats.all.max_angular_deg, 45.0);
+  // About twice what each method measures (0.86-0.92 deg and 0.32-0.34 cm
+  // mean, 5.7-5.8 deg and 2.4-2.6 cm max); what tells the methods apart is
+  // test_headline_results.cpp's.
+  EXPECT_LT(stats.all.mean_angular_deg(), 1.8);
+  EXPECT_LT(stats.all.mean_linear_cm(), 0.7);
+  EXPECT_LT(stats.all.max_linear_cm, 5.0);
+  EXPECT_LT(stats.all.max_angular_deg, 12.0);
 }
 
 TEST_P(RealClip, ConvergesBackFromATwentyDegreeShoulderOffset) {
