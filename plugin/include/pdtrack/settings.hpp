@@ -23,6 +23,11 @@ enum class ErrorMethod {
   local,                // eq. (3)
   world,                // eq. (4), generalised to an accumulated error from a reference frame
   linear_compensation,  // eq. (6)-(10)
+  // Ours: Linear Compensation's geometry applied to the desired motion
+  // (theta*, the motion retargeted to the simulated model, made once per
+  // motion), tracked with the World error; the World method exactly at
+  // scale 1 (docs/methods.md).
+  feedforward_compensation,
 };
 
 // The reference frame l of the accumulated (World Space) error (sec. 3.2).
@@ -33,13 +38,19 @@ enum class ReferenceFrame {
 
 struct ErrorSettings {
   ErrorMethod method = ErrorMethod::local;
-  double beta = 1.0;  // Linear Compensation weight in [0, 1] (eq. 9); scales the angle and the eq. (10) term
-  ReferenceFrame reference = ReferenceFrame::world;  // of the World (accumulated) method; Linear Compensation is world-referenced as printed
+  // Compensation weight in [0, 1] (eq. 9): Linear Compensation's angle and
+  // eq. (10) term, and the feed-forward compensation's angle (a new beta
+  // makes its theta* when set, not per tick).
+  double beta = 1.0;
+  // Of the World (accumulated) method, and of the feed-forward compensation
+  // (the World error against theta*); Linear Compensation is world-referenced as printed.
+  ReferenceFrame reference = ReferenceFrame::world;
 };
 
 std::string_view to_string(ErrorMethod method);
 std::string_view to_string(ReferenceFrame frame);
-// Parses "local", "world", "lincomp" (or "linear_compensation"); throws std::invalid_argument.
+// Parses "local", "world", "lincomp" (or "linear_compensation"), "ffcomp" (or
+// "feedforward_compensation"); throws std::invalid_argument.
 ErrorMethod parse_error_method(std::string_view name);
 ReferenceFrame parse_reference_frame(std::string_view name);
 

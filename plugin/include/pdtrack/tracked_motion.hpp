@@ -10,9 +10,17 @@
 // playing one clip pays for one trajectory (~3.4 KB a frame, 1.4 MB for 4 s
 // of 100 Hz motion) and one set of models, not one per character; and the
 // guard's check of every desired frame runs once here, not on every tick.
+//
+// The feed-forward compensation method tracks theta*, the desired motion
+// retargeted to the simulated model (docs/methods.md). It depends on beta,
+// so it is made on the first request for a beta and shared by the trackers
+// that hold it (a crowd pays for one), and freed when none does; a motion
+// no tracker follows with that method never holds one.
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pdtrack/model.hpp"
@@ -21,7 +29,8 @@
 
 namespace pdtrack {
 
-class Trajectory;  // control/trajectory.hpp (internal)
+class Trajectory;     // control/trajectory.hpp (internal)
+class DesiredMotion;  // tracker/desired_motion.hpp (internal): a trajectory and the guard's verdicts
 
 class TrackedMotion {
  public:
@@ -39,22 +48,37 @@ class TrackedMotion {
   const Model& trajectory_model() const { return original_; }
   const Model& simulated_model() const { return simulated_; }
   const Model& controller_model() const { return controller_; }
-  const Trajectory& trajectory() const { return *trajectory_; }
+  // theta, the desired motion, on trajectory_model().
+  const Trajectory& trajectory() const;
   // World poses of the desired motion at frame n (trajectory_model()'s bodies).
   void desired_poses(int n, std::span<BodyPose> poses) const;
 
   // The guard's verdict on frame n's desired sample (finite, within
   // TrackerGuardLimits), and what is wrong with it when it is not.
-  bool frame_valid(int n) const { return valid_[static_cast<size_t>(n)] != 0; }
+  bool frame_valid(int n) const;
   std::string frame_problem(int n) const;
   // The valid frame nearest to n (the later one on a tie), or -1 if none.
   int nearest_valid_frame(int n) const;
 
+  // theta with its verdicts, and theta* at `beta` (in [0, 1]) for
+  // ErrorMethod::feedforward_compensation: theta itself when the simulated
+  // model's joint offsets are the trajectory model's (scale 1) or beta = 0,
+  // where theta* = theta. Thread-safe; computed at most once per beta while
+  // some holder keeps it; called when a tracker's settings change, never
+  // per tick.
+  const std::shared_ptr<const DesiredMotion>& desired() const { return desired_; }
+  std::shared_ptr<const DesiredMotion> feedforward_compensated(double beta) const;
+  // True when the simulated model's dimensions are the trajectory model's.
+  bool same_dimensions() const { return same_dimensions_; }
+
  private:
   TrackedMotionOptions options_;
   Model original_, simulated_, controller_;
-  std::unique_ptr<const Trajectory> trajectory_;
-  std::vector<char> valid_;  // per frame
+  std::shared_ptr<const DesiredMotion> desired_;
+  bool same_dimensions_;
+  // theta* by beta, for as long as a tracker holds it.
+  mutable std::mutex compensated_mutex_;
+  mutable std::vector<std::pair<double, std::weak_ptr<const DesiredMotion>>> compensated_;
 };
 
 // Builds a TrackedMotion to share between trackers.

@@ -30,6 +30,7 @@ namespace pdtrack {
 
 struct Measurement;         // control/measurement.hpp (internal)
 struct CompensationTarget;  // control/state_error.hpp (internal)
+class DesiredMotion;        // tracker/desired_motion.hpp (internal)
 
 // What the game can read about the tracker's health (docs/reliability.md).
 // The guard: every tick checks the desired sample, the measured state and
@@ -73,7 +74,9 @@ class Tracker {
   // [0, 1], a negative torque limit or a per-body list of the wrong length.
   void set_settings(TrackerSettings settings);
   const TrackerSettings& settings() const { return settings_; }
-  void set_method(ErrorMethod method) { settings_.error.method = method; }
+  // The feed-forward compensation's theta* is made (or taken from the shared
+  // TrackedMotion) here, when the method or beta asks for it, never per tick.
+  void set_method(ErrorMethod method);
   void set_beta(double beta);
   void set_reference(ReferenceFrame frame) { settings_.error.reference = frame; }
   void set_gains(Gains gains);
@@ -96,7 +99,11 @@ class Tracker {
   const Model& simulated_model() const { return motion_->simulated_model(); }
   const Model& controller_model() const { return motion_->controller_model(); }
   const Model& trajectory_model() const { return motion_->trajectory_model(); }
+  // theta, the desired motion: what the tracking is measured against.
   const Trajectory& trajectory() const { return motion_->trajectory(); }
+  // What the controller follows: theta, or theta* under the feed-forward
+  // compensation (on the simulated model; docs/methods.md).
+  const Trajectory& tracked_trajectory() const;
   BulletCharacter& character() { return *character_; }
   const TrackerStatus& status() const { return status_; }
   // World poses of the simulated bodies now (Bullet's current transforms).
@@ -123,6 +130,11 @@ class Tracker {
   std::shared_ptr<const TrackedMotion> motion_;
   std::unique_ptr<BulletCharacter> character_;
   std::unique_ptr<Scratch> scratch_;  // the controller's workspaces and buffers (no allocation per tick)
+  // The desired motion followed (theta or theta*), and the last theta* made
+  // and its beta, kept while beta is unchanged so that switching back to
+  // the feed-forward compensation costs nothing.
+  std::shared_ptr<const DesiredMotion> target_, compensated_;
+  double compensated_beta_ = -1.0;
   bool has_previous_ = false;
   int frame_ = 0;
   int last_tracked_frame_ = -1;

@@ -13,6 +13,7 @@ std::string_view to_string(ErrorMethod m) {
     case ErrorMethod::local: return "local";
     case ErrorMethod::world: return "world";
     case ErrorMethod::linear_compensation: return "lincomp";
+    case ErrorMethod::feedforward_compensation: return "ffcomp";
   }
   return "?";
 }
@@ -29,7 +30,9 @@ ErrorMethod parse_error_method(std::string_view s) {
   if (s == "local") return ErrorMethod::local;
   if (s == "world") return ErrorMethod::world;
   if (s == "lincomp" || s == "linear_compensation") return ErrorMethod::linear_compensation;
-  throw std::invalid_argument("unknown error method '" + std::string(s) + "' (expected local, world or lincomp)");
+  if (s == "ffcomp" || s == "feedforward_compensation") return ErrorMethod::feedforward_compensation;
+  throw std::invalid_argument("unknown error method '" + std::string(s) +
+                              "' (expected local, world, lincomp or ffcomp)");
 }
 
 ReferenceFrame parse_reference_frame(std::string_view s) {

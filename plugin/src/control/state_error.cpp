@@ -128,6 +128,7 @@ void state_error(const Model& model, const Trajectory& traj, const TrajectorySam
     switch (settings.method) {
       case ErrorMethod::local: j = local_error(i, d, m); break;
       case ErrorMethod::world:
+      case ErrorMethod::feedforward_compensation:  // the World error; the desired sample is theta*'s
         j = settings.reference == ReferenceFrame::world ? world_error(i, d, m) : root_referenced_error(i, d, m);
         break;
       case ErrorMethod::linear_compensation:

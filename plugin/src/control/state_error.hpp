@@ -1,7 +1,8 @@
 #pragma once
-// The three state-error methods of the paper (sec. 3): for every joint i the
-// error e_i and its rate edot_i between the desired theta and measured q,
-// expressed in the coordinates of joint i (docs/methods.md):
+// The state-error methods (the paper's three, sec. 3, and our feed-forward
+// compensation): for every joint i the error e_i and its rate edot_i between
+// the desired sample and the measured q, expressed in the coordinates of
+// joint i (docs/methods.md):
 //  - the root (6 DOF): [rotation; translation] in the world frame;
 //  - a spherical joint (3 DOF): a rotation vector in the measured child frame,
 //    the frame Bullet's joint velocities are expressed in.
@@ -22,6 +23,10 @@ struct CompensationTarget {
   bool active = false;                  // false for leaves and other methods
 };
 
+// `desired` is theta's sample, or theta*'s for the feed-forward compensation
+// (whose error is then the World error: TrackedMotion makes theta*).
+// `desired` is theta's sample, or theta*'s for the feed-forward compensation,
+// whose error is then the World error (TrackedMotion makes theta*).
 // e and edot have Model::dof() entries. `compensation` (optional, body_count
 // entries) receives Linear Compensation's targets.
 void state_error(const Model& model, const Trajectory& trajectory, const TrajectorySample& desired,

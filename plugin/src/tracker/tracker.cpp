@@ -11,6 +11,7 @@
 #include "control/measurement.hpp"
 #include "control/trajectory.hpp"
 #include "dynamics/torque_limit.hpp"
+#include "tracker/desired_motion.hpp"
 #include "tracker/tracker_guard.hpp"
 #include "tracker/tracker_guard_limits.hpp"
 
@@ -129,11 +130,29 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
 }
 
 void Tracker::set_settings(TrackerSettings settings) {
-  settings_ = checked(std::move(settings), motion_->simulated_model());
+  settings = checked(std::move(settings), motion_->simulated_model());
+  // The desired motion to follow. theta* depends on beta: made (or shared)
+  // before anything is committed, so that a failure keeps the old settings.
+  const double beta = settings.error.beta;
+  std::shared_ptr<const DesiredMotion> compensated = compensated_beta_ == beta ? compensated_ : nullptr;
+  const bool feedforward = settings.error.method == ErrorMethod::feedforward_compensation;
+  if (feedforward && !compensated) compensated = motion_->feedforward_compensated(beta);
+  std::shared_ptr<const DesiredMotion> target = feedforward ? compensated : motion_->desired();
+  settings_ = std::move(settings);
+  compensated_ = std::move(compensated);
+  compensated_beta_ = beta;
+  if (target != target_) held_frame_ = -1;  // the hold target was another motion's
+  target_ = std::move(target);
   if (!scratch_) scratch_ = std::make_unique<Scratch>(*motion_);
   const TorqueLimits limits{settings_.torque_limit, settings_.torque_limit_per_body};
   if (limits.any() && !scratch_->limit)
     scratch_->limit = std::make_unique<TorqueLimitWorkspace>(motion_->controller_model());
+}
+
+void Tracker::set_method(ErrorMethod method) {
+  TrackerSettings s = settings_;
+  s.error.method = method;
+  set_settings(std::move(s));
 }
 
 void Tracker::set_beta(double beta) {
@@ -151,11 +170,13 @@ void Tracker::set_gains(Gains gains) {
 const Measurement& Tracker::last_measurement() const { return scratch_->measured; }
 std::span<const double> Tracker::last_torques() const { return scratch_->tau; }
 std::span<const CompensationTarget> Tracker::compensation() const { return scratch_->compensation; }
+const Trajectory& Tracker::tracked_trajectory() const { return target_->trajectory(); }
 
 void Tracker::restart(int frame) {
   frame_ = std::clamp(frame, 0, motion_->frame_count() - 1);
-  const int valid = motion_->nearest_valid_frame(frame_);  // >= 0: TrackedMotion checked
-  character_->set_state(trajectory().state(valid));
+  // On the motion followed (theta* under the feed-forward compensation).
+  const int valid = target_->nearest_valid_frame(frame_);  // >= 0: DesiredMotion checked
+  character_->set_state(target_->trajectory().state(valid));
   last_valid_frame_ = valid;
   has_previous_ = false;
 }
@@ -182,7 +203,7 @@ void Tracker::report(const std::string& what, const char* recovery) {
 // The last valid desired pose with zero velocity and acceleration: a still target.
 void Tracker::hold_target(int frame) {
   if (held_frame_ == frame) return;
-  const State& s = trajectory().state(frame);
+  const State& s = target_->trajectory().state(frame);
   State& held = scratch_->held;
   held.root_position_world_m = s.root_position_world_m;
   held.rotation = s.rotation;
@@ -193,7 +214,8 @@ void Tracker::hold_target(int frame) {
 void Tracker::pre_tick(double step_s) {
   ++status_.ticks;
   Scratch& w = *scratch_;
-  const Trajectory& trajectory = motion_->trajectory();
+  const DesiredMotion& target = *target_;  // theta, or theta* (feed-forward compensation)
+  const Trajectory& trajectory = target.trajectory();
   const int last = trajectory.frame_count() - 1;
   if (frame_ >= last && settings_.loop) restart(0);
   const int n = std::min(frame_, last);
@@ -204,7 +226,7 @@ void Tracker::pre_tick(double step_s) {
   // since that frame's velocity and acceleration would have the character
   // strain after a pose that no longer moves.
   TrajectorySample desired = trajectory.sample(n);
-  const bool valid = motion_->frame_valid(n);
+  const bool valid = target.frame_valid(n);
   if (valid) last_valid_frame_ = n;
   if (!valid || finished()) {
     hold_target(last_valid_frame_);
@@ -213,7 +235,7 @@ void Tracker::pre_tick(double step_s) {
   }
   if (!valid) {
     ++status_.held_targets;
-    report(motion_->frame_problem(n),
+    report(target.frame_problem(n),
            ("holding the target of frame " + std::to_string(last_valid_frame_) + ", at rest").c_str());
   }
   last_tracked_frame_ = last_valid_frame_;
