@@ -23,7 +23,7 @@ std::vector<std::string> split_commas(const std::string& s) {
 std::vector<ErrorMethod> parse_methods(const std::string& text) {
   std::vector<ErrorMethod> methods;
   for (const auto& m : split_commas(text)) methods.push_back(parse_error_method(m));
-  if (methods.empty()) throw std::invalid_argument("expected local, world and/or lincomp");
+  if (methods.empty()) throw std::invalid_argument("expected local, world, lincomp and/or ffcomp");
   return methods;
 }
 

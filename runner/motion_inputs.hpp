@@ -11,7 +11,7 @@ namespace pdtrack::cli {
 
 // "a,b,c" -> {"a", "b", "c"} (empty items dropped).
 std::vector<std::string> split_commas(const std::string& text);
-// "local,world,lincomp" -> the methods; throws std::invalid_argument.
+// "local,world,lincomp,ffcomp" -> the methods; throws std::invalid_argument.
 std::vector<ErrorMethod> parse_methods(const std::string& text);
 
 // "1.5" or "1.5s": seconds; "12f": source frames; empty: unset.

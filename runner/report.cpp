@@ -10,6 +10,7 @@ std::string method_row_name(ErrorMethod m, bool numeric) {
     case ErrorMethod::local: return numeric ? "Local Error" : "Local Space";
     case ErrorMethod::world: return numeric ? "World Error" : "World Space";
     case ErrorMethod::linear_compensation: return "Linear Comp";
+    case ErrorMethod::feedforward_compensation: return "Feed-fwd Comp";
   }
   return "?";
 }

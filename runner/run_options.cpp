@@ -22,9 +22,9 @@ auto parse_option(const std::string& option, Parse parse) {
 
 void add_run_options(CLI::App& sub, RunOptions& o) {
   sub.add_option("motion", o.inputs, "Motion files or folders (default: the project's default motion)");
-  sub.add_option("--methods", o.methods, "Comma-separated: local,world,lincomp")->capture_default_str();
+  sub.add_option("--methods", o.methods, "Comma-separated: local,world,lincomp,ffcomp")->capture_default_str();
   sub.add_option("--scales", o.scales, "Comma-separated scale factors of the simulated model")->capture_default_str();
-  sub.add_option("--beta", o.beta, "Linear Compensation weight")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  sub.add_option("--beta", o.beta, "Compensation weight (Linear and feed-forward Compensation)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   sub.add_option("--kp", o.kp, "Proportional gain (kv = 2 sqrt(kp))")->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--reference", o.reference, "World method's reference frame: world or root")->capture_default_str();
   sub.add_option("--rate", o.rate_hz, "Simulation and resampling rate (Hz)")->check(CLI::Range(10.0, 10000.0))->capture_default_str();

@@ -13,6 +13,7 @@ enum class Action {
   method_local,
   method_world,
   method_lincomp,
+  method_ffcomp,
   beta_down,
   beta_up,
   toggle_scale,
@@ -45,12 +46,13 @@ struct Command {
   double value = 0;  // for the set_* and select_clip actions
 };
 
-// The key's action that selects `method` (1, 2, 3).
+// The key's action that selects `method` (1, 2, 3, 4).
 inline Action method_action(pdtrack::ErrorMethod method) {
   switch (method) {
     case pdtrack::ErrorMethod::local: return Action::method_local;
     case pdtrack::ErrorMethod::world: return Action::method_world;
     case pdtrack::ErrorMethod::linear_compensation: return Action::method_lincomp;
+    case pdtrack::ErrorMethod::feedforward_compensation: return Action::method_ffcomp;
   }
   return Action::method_local;
 }

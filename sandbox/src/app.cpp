@@ -103,6 +103,7 @@ void App::perform(const Command& command) {
     case Action::method_local: sim_->set_method(pdtrack::ErrorMethod::local); break;
     case Action::method_world: sim_->set_method(pdtrack::ErrorMethod::world); break;
     case Action::method_lincomp: sim_->set_method(pdtrack::ErrorMethod::linear_compensation); break;
+    case Action::method_ffcomp: sim_->set_method(pdtrack::ErrorMethod::feedforward_compensation); break;
     case Action::beta_down: sim_->set_beta(std::round((live.error.beta - 0.1) * 10) / 10); break;
     case Action::beta_up: sim_->set_beta(std::round((live.error.beta + 0.1) * 10) / 10); break;
     case Action::set_beta: sim_->set_beta(command.value); break;

@@ -5,7 +5,7 @@
 namespace sandbox {
 
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
-  CLI::App app{"pdtrack-sandbox: watch the three state-error methods track motion capture, live"};
+  CLI::App app{"pdtrack-sandbox: watch the state-error methods track motion capture, live"};
   pdtrack::TrackerSettings& tracker = o.simulation.tracker;
   std::string method(pdtrack::to_string(tracker.error.method)), reference(pdtrack::to_string(tracker.error.reference));
   double kp = tracker.gains.kp;
@@ -14,10 +14,11 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--frames", o.frames, "run this many frames, then exit 0 (headless use)")->check(CLI::NonNegativeNumber);
   app.add_option("--screenshot", o.screenshot, "save the last frame as this PNG (with --frames)");
   app.add_flag("--screenshot-ui", o.screenshot_with_ui, "include the panel in the screenshot");
-  app.add_option("--method", method, "local | world | lincomp")->check(CLI::IsMember({"local", "world", "lincomp", "linear_compensation"}));
+  app.add_option("--method", method, "local | world | lincomp | ffcomp")
+      ->check(CLI::IsMember({"local", "world", "lincomp", "linear_compensation", "ffcomp", "feedforward_compensation"}));
   app.add_option("--reference", reference, "World method's reference frame: world | root")->check(CLI::IsMember({"world", "root"}));
   app.add_option("--scale", o.simulation.scale, "the simulated model's kinematic scale (paper: 1.0, 1.1)")->check(CLI::Range(0.5, 2.0));
-  app.add_option("--beta", tracker.error.beta, "Linear Compensation weight beta")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--beta", tracker.error.beta, "compensation weight beta (Linear and feed-forward Compensation)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--kp", kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
   app.add_option("--keys", o.keys, "scripted keys KEY@FRAME,... e.g. \"2@50,3@100,F12@110\"");
   app.add_option("--clicks", o.clicks, "scripted left clicks X:Y@FRAME,... (window coordinates): push the body there");

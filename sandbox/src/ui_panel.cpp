@@ -137,7 +137,8 @@ PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const 
   int method = int(settings.error.method);
   const std::pair<const char*, pdtrack::ErrorMethod> methods[] = {{"Local", pdtrack::ErrorMethod::local},
                                                                   {"World", pdtrack::ErrorMethod::world},
-                                                                  {"Lin. Comp.", pdtrack::ErrorMethod::linear_compensation}};
+                                                                  {"Lin. Comp.", pdtrack::ErrorMethod::linear_compensation},
+                                                                  {"FF Comp.", pdtrack::ErrorMethod::feedforward_compensation}};
   for (const auto& [label, m] : methods) {
     if (m != methods[0].second) ImGui::SameLine();
     if (ImGui::RadioButton(label, &method, int(m))) commands.push_back({method_action(m)});
