@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -34,7 +35,9 @@ Model chain(int links, double scale) {
   std::vector<Body> bodies(static_cast<size_t>(links + 1));
   for (int i = 0; i <= links; ++i) {
     Body& b = bodies[static_cast<size_t>(i)];
-    b.name = "b" + std::to_string(i);
+    char name[16];
+    std::snprintf(name, sizeof name, "b%d", i);  // (not "b" + to_string: g++ 12's -Wrestrict false positive)
+    b.name = name;
     b.parent = i - 1;
     b.length_m = scale * (0.3 + 0.1 * i);
     b.origin_in_parent_m = i == 0 ? Vec3(0) : Vec3(0, 0, bodies[static_cast<size_t>(i - 1)].length_m);

@@ -117,7 +117,7 @@ TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
       {" --velocity backward", "--velocity: unknown velocity source 'backward' (expected backward_difference or simulator)"},
       {" --reference sideways", "--reference: unknown reference frame 'sideways' (expected world or root)"},
       {" --differences central", "--differences: unknown differences 'central' (expected paper or aligned)"},
-      {" --methods local,lcp", "--methods: unknown error method 'lcp' (expected local, world or lincomp)"},
+      {" --methods local,lcp", "--methods: unknown error method 'lcp' (expected local, world, lincomp or ffcomp)"},
       {" --scales 1,abc", "--scales: 'abc' is not a number"},
       {" --scales 20", "--scales: '20' is not a scale in (0.1, 10)"},
       {" --start 1.5x", "--start: '1.5x': expected a non-negative time"},
