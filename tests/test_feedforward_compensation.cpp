@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "control/controller.hpp"
+#include "control/measurement.hpp"
+#include "control/state_error.hpp"
 #include "control/feedforward_compensation.hpp"
 #include "control/tracking_metrics.hpp"
 #include "math/rotation.hpp"
@@ -183,6 +185,42 @@ TEST(FeedforwardCompensation, AtEqualDimensionsThetaStarIsTheta) {
   std::printf("scale 1: theta* - theta up to %.2g m, %.2g rad\n", worst_m, worst_rad);
   EXPECT_LT(worst_m, 5e-15);
   EXPECT_LT(worst_rad, 2e-15);
+}
+
+// theta* is Linear Compensation's fixed point: measured exactly at theta*,
+// the paper's theta' (eq. 6-9, computed by state_error from the measured
+// origins) is theta* itself, at any beta. Two implementations of the
+// geometry, one aiming from the measured and one from the compensated
+// origins, agree where the two origins coincide.
+TEST(FeedforwardCompensation, ThetaStarIsLinearCompensationsFixedPoint) {
+  TrackedMotionOptions options;
+  options.scale = 1.1;
+  const TrackedMotion prepared(test::synthetic_motion(1.0, 0.6), options);
+  const Model& sim = prepared.simulated_model();
+  const Trajectory& theta = prepared.trajectory();
+  double worst = 0, largest = 0;
+  for (double beta : {1.0, 0.5})
+    for (int n = 0; n < theta.frame_count(); n += 10) {
+      Compensated c = compensate(sim, theta.sample(n).poses, beta);
+      c.state.velocity.assign(static_cast<size_t>(sim.dof()), 0.0);
+      Measurement at_star(sim);
+      measure(sim, c.state, VelocitySource::simulator, nullptr, theta.step_s(), at_star);
+      ErrorSettings lincomp;
+      lincomp.method = ErrorMethod::linear_compensation;
+      lincomp.beta = beta;
+      std::vector<double> e(static_cast<size_t>(sim.dof())), edot(e.size());
+      std::vector<CompensationTarget> targets(static_cast<size_t>(sim.body_count()));
+      state_error(sim, theta, theta.sample(n), at_star, lincomp, e, edot, targets);
+      for (int i = 0; i < sim.body_count(); ++i) {
+        if (!targets[static_cast<size_t>(i)].active) continue;  // leaves
+        const Quat& star = c.fk[static_cast<size_t>(i)].world_from_body;
+        worst = std::max(worst, angle_between_rad(targets[static_cast<size_t>(i)].compensated, star));
+        largest = std::max(largest, angle_between_rad(star, theta.sample(n).poses[static_cast<size_t>(i)].world_from_body));
+      }
+    }
+  std::printf("theta' at theta* against theta*: %.2g rad (theta* turns bodies by up to %.3f rad)\n", worst, largest);
+  EXPECT_LT(worst, 1e-14);  // rounding: measured 4.6e-15
+  EXPECT_GT(largest, 0.05);
 }
 
 // theta*'s velocities and feed-forward acceleration are eq. (13)'s

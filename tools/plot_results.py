@@ -2,7 +2,8 @@
 """Figures from pdtrack's outputs (matplotlib; pip install matplotlib).
 
   plot_results.py tables RESULTS.json --out tables.png
-      bars of the normalised tables (World and Linear Comp against Local = 1),
+      bars of the normalised tables (World, Linear Comp and the feed-forward
+      compensation, those present, against Local = 1),
       one panel per scale, All and Leaf blocks.
   plot_results.py timeline CSV_DIR --body right_hand --clip humanoid3d_kick --scale 1.1 --out t.png
       linear and angular error over time of one body, one line per method,
@@ -34,7 +35,8 @@ def _check_out(path, force):
 
 KEYS = [("mean_angular_deg", "mean angular"), ("mean_linear_cm", "mean linear"),
         ("max_angular_deg", "max angular"), ("max_linear_cm", "max linear")]
-NAMES = {"local": "Local Space", "world": "World Space", "lincomp": "Linear Comp"}
+NAMES = {"local": "Local Space", "world": "World Space", "lincomp": "Linear Comp", "ffcomp": "Feed-fwd Comp"}
+COLOURS = {"world": "tab:blue", "lincomp": "tab:orange", "ffcomp": "tab:green"}
 
 
 def tables(args):
@@ -42,6 +44,8 @@ def tables(args):
         data = json.load(f)
     by = {(r["method"], r["scale"]): r for r in data["results"]}
     scales = sorted({r["scale"] for r in data["results"]})
+    methods = [m for m in ("world", "lincomp", "ffcomp") if any(r["method"] == m for r in data["results"])]
+    width = 0.8 / max(1, len(methods))
     plt = _pyplot()
     fig, axes = plt.subplots(1, len(scales), figsize=(6 * len(scales), 4), squeeze=False)
     for ax, scale in zip(axes[0], scales):
@@ -51,17 +55,17 @@ def tables(args):
         labels, x = [], 0
         for block in ("all", "leaf"):
             for key, label in KEYS:
-                for k, method in enumerate(("world", "lincomp")):
+                for k, method in enumerate(methods):
                     r = by.get((method, scale))
                     if r is None:
                         continue
                     v = r[block][key] / base[block][key]
-                    ax.bar(x + 0.38 * k, v, width=0.36, color=("tab:blue", "tab:orange")[k],
+                    ax.bar(x + width * k, v, width=0.95 * width, color=COLOURS[method],
                            label=NAMES[method] if x == 0 else None)
                 labels.append(f"{block}\n{label}")
                 x += 1
         ax.axhline(1.0, color="k", lw=0.8)
-        ax.set_xticks([i + 0.19 for i in range(len(labels))])
+        ax.set_xticks([i + width * (len(methods) - 1) / 2 for i in range(len(labels))])
         ax.set_xticklabels(labels, fontsize=7)
         ax.set_title(f"normalised to Local Space, scale {scale:g}")
         ax.legend()
