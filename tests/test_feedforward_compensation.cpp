@@ -22,6 +22,7 @@
 #include "control/feedforward_compensation.hpp"
 #include "control/tracking_metrics.hpp"
 #include "math/rotation.hpp"
+#include "model/state_difference.hpp"
 #include "pdtrack/human.hpp"
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
