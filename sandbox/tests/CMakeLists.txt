@@ -26,9 +26,11 @@ set(_window --width 640 --height 360)
 # 120 frames of each method at scale 1.1 (as the paper's Figure 4): both
 # characters show (red simulated, white desired: a larger character cannot
 # coincide with the desired one), and Linear Compensation's picture differs
-# from the others'. (Local and World differ little on a model that inverse
-# dynamics tracks this well, so their pictures are not required to differ.)
-foreach(method local world lincomp)
+# from the others', as does the feed-forward compensation's from World's
+# (its non-leaf bodies turned towards theta* at 1.1). (Local and World differ
+# little on a model that inverse dynamics tracks this well, so their pictures
+# are not required to differ.)
+foreach(method local world lincomp ffcomp)
   add_test(NAME sandbox_screenshot_${method}
     COMMAND ${_run} screenshot_${method} --frames 120 ${_window} --method ${method} --scale 1.1 --hide-panel
             --screenshot ${_work}/screenshot_${method}.png)
@@ -62,10 +64,15 @@ foreach(other local world)
     FIXTURES_REQUIRED "screenshot_lincomp;screenshot_${other}")
 endforeach()
 
+add_test(NAME sandbox_screenshots_differ_ffcomp_world
+  COMMAND ${_check} differ ${_work}/screenshot_ffcomp.png ${_work}/screenshot_world.png 200)
+set_tests_properties(sandbox_screenshots_differ_ffcomp_world PROPERTIES
+  FIXTURES_REQUIRED "screenshot_ffcomp;screenshot_world")
+
 # Live switching by scripted keys: the reported method follows, the clip time goes on.
 add_test(NAME sandbox_key_switching
-  COMMAND ${_run} keys --frames 110 ${_window} --keys "2@40,3@80,1@100"
-          --expect-status "${_check} status @LOG@ 40:world 80:lincomp 100:local")
+  COMMAND ${_run} keys --frames 110 ${_window} --keys "2@40,4@60,3@80,1@100"
+          --expect-status "${_check} status @LOG@ 40:world 60:ffcomp 80:lincomp 100:local")
 
 # The command line's settings reach the simulation (options.hpp embeds the
 # SimulationSettings): the status line of a no-op key shows each of them.
@@ -92,7 +99,7 @@ add_test(NAME sandbox_no_gl_errors
 set_tests_properties(sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
 
 # One Xvfb at a time: concurrent `xvfb-run -a` can race for a display number.
-set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp
+set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp sandbox_screenshot_ffcomp
   sandbox_control_no_ghost_run sandbox_control_no_red_run
   sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors
   PROPERTIES RESOURCE_LOCK xvfb)
