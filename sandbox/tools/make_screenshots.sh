@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/images/sandbox_{local,world,lincomp}.png: the three methods
+# Regenerates docs/images/sandbox_{local,world,lincomp,ffcomp}.png: the four methods
 # at model scale 1.1 on a kick (as the paper's Figure 4: white desired, red
 # simulated), at the kick's extension, under Xvfb.
 #   sandbox/tools/make_screenshots.sh [BUILD_DIR] [KICK_CLIP]
@@ -9,7 +9,7 @@ build="${1:-$root/build}"
 clip="${2:-$root/../shared/mocap/deepmimic/humanoid3d_kick.txt}"
 frame=70  # 0.70 s into the DeepMimic kick: the leg extended
 mkdir -p "$root/docs/images"
-for method in local world lincomp; do
+for method in local world lincomp ffcomp; do
   xvfb-run -a -s "-screen 0 1280x720x24" "$build/bin/pdtrack-sandbox" --frames "$frame" --width 800 --height 450 \
     --method "$method" --scale 1.1 --hide-panel --screenshot "$root/docs/images/sandbox_$method.png" "$clip"
 done
