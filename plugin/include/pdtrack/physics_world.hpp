@@ -2,15 +2,81 @@
 // A btMultiBodyDynamicsWorld set up for tracking: explicit gravity, one
 // fixed step per tick (100 Hz by default), pre-tick callbacks through a
 // PreTickHub, and a time accumulator for a game loop that renders at its
-// own rate.
+// own rate. For contact mode (docs/contacts.md) it holds an optional
+// static ground and props (boxes, spheres, capsules with mass, added and
+// removed at run time; projectiles are fast spheres with continuous
+// collision detection).
 #include <memory>
+#include <vector>
 
+#include "pdtrack/contact.hpp"
 #include "pdtrack/model.hpp"
 #include "pdtrack/pre_tick_hub.hpp"
 
+class btCollisionObject;
 class btMultiBodyDynamicsWorld;
 
 namespace pdtrack {
+
+// A static ground: the half-space under a plane {p : normal . p = offset}.
+// As a box (the default) it is a slab 1 m thick and 2 half_extent_m wide,
+// centred under the world's origin: only bodies near it reach Bullet's
+// narrowphase. As a plane it is infinite, and every collider of every
+// character overlaps it in the broadphase each tick.
+struct Ground {
+  enum class Shape { box, plane };
+  Vec3 normal_world = Vec3(0.0, 0.0, 1.0);
+  double offset_m = 0.0;
+  Shape shape = Shape::box;
+  double half_extent_m = 200.0;
+  Material material{0.9, 0.0};
+};
+// The ground of a fitted floor (TrackedMotion::floor()).
+Ground ground_on(const FloorFit& floor);
+
+// A rigid prop (docs/contacts.md).
+struct Prop {
+  enum class Shape { box, sphere, capsule };
+  Shape shape = Shape::box;
+  Vec3 half_extents_m = Vec3(0.1);  // box
+  double radius_m = 0.1;            // sphere, capsule
+  double length_m = 0.2;            // capsule: between its two sphere centres, along its z
+  double mass_kg = 1.0;             // > 0
+  BodyPose pose;                    // world_from_body at its centre
+  Vec3 velocity_world_m_s = Vec3(0.0);
+  Vec3 omega_world_rad_s = Vec3(0.0);
+  Material material{0.5, 0.1};
+  // Continuous collision detection (a swept sphere): on for projectiles, so
+  // that a fast ball cannot pass through a limb between two ticks.
+  bool continuous = false;
+};
+// A ball thrown from `from_world_m` with `velocity`: a projectile
+// (continuous), by default 0.11 m and 0.45 kg (a football).
+Prop projectile(const Vec3& from_world_m, const Vec3& velocity_world_m_s, double radius_m = 0.11,
+                double mass_kg = 0.45);
+
+// A prop's handle: stays valid until it is removed (Box2D-style id with a
+// generation, so that a stale handle is refused rather than reused).
+struct PropId {
+  int index = -1;
+  int generation = 0;
+};
+
+struct PropState {
+  BodyPose pose;
+  Vec3 velocity_world_m_s = Vec3(0.0);
+  Vec3 omega_world_rad_s = Vec3(0.0);
+};
+
+// Bullet's contact solver settings that matter for tracking (docs/contacts.md).
+// The defaults are Bullet's (btContactSolverInfo).
+struct ContactSolverSettings {
+  int iterations = 10;        // sequential-impulse iterations per step
+  double contact_erp = 0.2;   // fraction of a penetration corrected per step (Baumgarte, m_erp2)
+  double cfm = 0.0;           // constraint force mixing: softness
+  bool split_impulse = true;  // rigid props only: position correction kept apart from the velocities;
+                              // btMultiBodyConstraintSolver always folds it into the velocity (Baumgarte)
+};
 
 class PhysicsWorld {
  public:
@@ -35,6 +101,24 @@ class PhysicsWorld {
   long long dropped_ticks() const { return dropped_ticks_; }
   // The fraction of a tick carried over, in [0, 1): for interpolated rendering.
   double interpolation_alpha() const { return remainder_s_ / tick_s_; }
+
+  // The ground (replaces any earlier one). Throws std::invalid_argument for
+  // a non-unit or non-finite normal.
+  void set_ground(const Ground& ground);
+  void remove_ground();
+  bool has_ground() const;
+  const btCollisionObject* ground_object() const;
+
+  // Props: added and removed at run time (between ticks). Throws
+  // std::invalid_argument for a non-positive mass or size, or a non-finite value.
+  PropId add_prop(const Prop& prop);
+  void remove_prop(PropId id);  // a stale or removed id is refused (std::invalid_argument)
+  bool valid(PropId id) const;
+  PropState prop_state(PropId id) const;
+  int prop_count() const;
+
+  void set_contact_solver(const ContactSolverSettings& settings);
+  ContactSolverSettings contact_solver() const;
 
  private:
   struct Parts;

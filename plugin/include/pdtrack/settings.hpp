@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pdtrack/contact.hpp"
 #include "pdtrack/model.hpp"
 
 namespace pdtrack {
@@ -104,6 +105,10 @@ struct TrackedMotionOptions {
   // The models' gravity: it must be the world's (a Tracker refuses a
   // mismatch; the Tracker that prepares its own motion takes the world's).
   Vec3 gravity_world_m_s2 = standard_gravity_world();
+  // Contact mode (pdtrack/contact.hpp): the shapes, the self-collision
+  // filter and the floor, computed from the clip here. Off by default (the
+  // paper's isolated character).
+  ContactSettings contact;
 };
 
 // ---- Live: a tracker's settings, changed at any tick ----

@@ -31,6 +31,7 @@ namespace pdtrack {
 
 class Trajectory;     // control/trajectory.hpp (internal)
 class DesiredMotion;  // tracker/desired_motion.hpp (internal): a trajectory and the guard's verdicts
+struct ContactModel;  // tracker/contact_model.hpp (internal)
 
 class TrackedMotion {
  public:
@@ -52,6 +53,14 @@ class TrackedMotion {
   const Trajectory& trajectory() const;
   // World poses of the desired motion at frame n (trajectory_model()'s bodies).
   void desired_poses(int n, std::span<BodyPose> poses) const;
+
+  // Contact mode (options().contact.enabled): the floor fitted to the
+  // desired motion's planted feet, and the verdict on every pair of bodies
+  // for self-collision. Without contact mode: a default FloorFit, no pairs.
+  bool contact_mode() const { return contact_ != nullptr; }
+  FloorFit floor() const;
+  std::span<const PairVerdict> self_collision_pairs() const;
+  const ContactModel* contact_model() const { return contact_.get(); }
 
   // The guard's verdict on frame n's desired sample (finite, within
   // TrackerGuardLimits), and what is wrong with it when it is not.
@@ -79,6 +88,7 @@ class TrackedMotion {
   // theta* by beta, for as long as a tracker holds it.
   mutable std::mutex compensated_mutex_;
   mutable std::vector<std::pair<double, std::weak_ptr<const DesiredMotion>>> compensated_;
+  std::unique_ptr<const ContactModel> contact_;  // contact mode only
 };
 
 // Builds a TrackedMotion to share between trackers.

@@ -31,6 +31,14 @@ namespace pdtrack {
 struct Measurement;         // control/measurement.hpp (internal)
 struct CompensationTarget;  // control/state_error.hpp (internal)
 class DesiredMotion;        // tracker/desired_motion.hpp (internal)
+class CharacterColliders;   // physics/character_colliders.hpp (internal)
+
+// The generalised force the fully actuated root applies (the paper's sec.
+// 4.1 assumption): the "invisible hand". World frame.
+struct RootWrench {
+  Vec3 moment_about_origin_nm = Vec3(0.0);
+  Vec3 force_n = Vec3(0.0);
+};
 
 // What the game can read about the tracker's health (docs/reliability.md).
 // The guard: every tick checks the desired sample, the measured state and
@@ -82,7 +90,9 @@ class Tracker {
   void set_gains(Gains gains);
 
   // Puts the character on the desired configuration and velocity of `frame`
-  // (of the nearest valid frame when that one is not finite: the guard).
+  // (of the nearest valid frame when that one is not finite: the guard). In
+  // contact mode the character is then lifted clear of any static object it
+  // would start inside (the ground at x1.1: the longer legs reach lower).
   void restart(int frame = 0);
   // The trajectory frame the simulated state is at now (the next tick tracks it).
   int frame() const { return frame_; }
@@ -109,6 +119,15 @@ class Tracker {
   // World poses of the simulated bodies now (Bullet's current transforms).
   void read_poses(std::span<BodyPose> poses) const { character_->read_poses(poses); }
 
+  // Contact mode (TrackedMotionOptions::contact): the character's colliders
+  // are in the world. contact_points() reads the last step's contacts from
+  // Bullet's manifolds into `out` and returns how many there are (possibly
+  // more than out.size(); those are not written). 0 in isolation.
+  bool contact_mode() const { return colliders_ != nullptr; }
+  int contact_points(std::span<ContactPoint> out) const;
+  // The root's part of the last tick's torques (the residual the root supplies).
+  RootWrench root_wrench() const;
+
   // The last tick's measurement, torques and Linear Compensation targets
   // (their types are internal: control/measurement.hpp, control/state_error.hpp).
   const Measurement& last_measurement() const;
@@ -120,6 +139,7 @@ class Tracker {
   void pre_tick(double step_s);
   void report(const std::string& what, const char* recovery);
   void hold_target(int frame);
+  void place(const State& state);
   static TrackerSettings checked(TrackerSettings settings, const Model& model);
 
   btMultiBodyDynamicsWorld& world_;
@@ -129,6 +149,7 @@ class Tracker {
   std::function<void(const std::string&)> log_;
   std::shared_ptr<const TrackedMotion> motion_;
   std::unique_ptr<BulletCharacter> character_;
+  std::unique_ptr<CharacterColliders> colliders_;  // contact mode only
   std::unique_ptr<Scratch> scratch_;  // the controller's workspaces and buffers (no allocation per tick)
   // The desired motion followed (theta or theta*), and the last theta* made
   // and its beta, kept while beta is unchanged so that switching back to

@@ -2,30 +2,20 @@
 
 #include <cmath>
 
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
-#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-
 #include <stdexcept>
 #include <string>
 
-namespace pdtrack {
+#include "physics/contact_culling.hpp"
+#include "physics/world_parts.hpp"
 
-struct PhysicsWorld::Parts {
-  btDefaultCollisionConfiguration configuration;
-  btCollisionDispatcher dispatcher{&configuration};
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
-};
+namespace pdtrack {
 
 PhysicsWorld::PhysicsWorld(double tick_s, Vec3 g) : parts_(std::make_unique<Parts>()), tick_s_(tick_s) {
   if (!(tick_s > 0.0)) throw std::invalid_argument("PhysicsWorld: tick must be positive");
   world_ = &parts_->world;
   world_->setGravity(btVector3(g.x, g.y, g.z));
   hub_.install_on(*world_);
+  install_contact_culling(parts_->dispatcher);
 }
 
 PhysicsWorld::~PhysicsWorld() = default;

@@ -6,6 +6,7 @@
 
 #include "control/feedforward_compensation.hpp"
 #include "control/trajectory.hpp"
+#include "tracker/contact_model.hpp"
 #include "model/model_perturbation.hpp"
 #include "pdtrack/human.hpp"
 #include "tracker/desired_motion.hpp"
@@ -37,7 +38,17 @@ TrackedMotion::TrackedMotion(const RetargetedMotion& motion, const TrackedMotion
       controller_(controller_model_for(simulated_, options)),
       desired_(std::make_shared<const DesiredMotion>(
           Trajectory(original_, motion.frames, motion.rate_hz, options.differences))),
-      same_dimensions_(same_offsets(original_, simulated_)) {}
+      same_dimensions_(same_offsets(original_, simulated_)) {
+  if (options.contact.enabled)
+    contact_ = std::make_unique<const ContactModel>(make_contact_model(
+        original_, simulated_, trajectory(), motion.skeleton, options.scale, options.contact));
+}
+
+FloorFit TrackedMotion::floor() const { return contact_ ? contact_->floor : FloorFit{}; }
+
+std::span<const PairVerdict> TrackedMotion::self_collision_pairs() const {
+  return contact_ ? contact_->self_collision.pairs() : std::span<const PairVerdict>{};
+}
 
 TrackedMotion::~TrackedMotion() = default;
 

@@ -11,6 +11,10 @@
 #include "control/measurement.hpp"
 #include "control/trajectory.hpp"
 #include "dynamics/torque_limit.hpp"
+#include "physics/character_colliders.hpp"
+#include "physics/contact_points.hpp"
+#include "physics/ground_clearance.hpp"
+#include "tracker/contact_model.hpp"
 #include "tracker/desired_motion.hpp"
 #include "tracker/tracker_guard.hpp"
 #include "tracker/tracker_guard_limits.hpp"
@@ -55,7 +59,8 @@ struct Tracker::Scratch {
   Measurement measured, previous;
   std::vector<double> tau;
   std::vector<CompensationTarget> compensation;
-  State held;  // the guard's hold target
+  State held;    // the guard's hold target
+  State placed;  // a pose being lifted clear of the ground
   std::vector<double> zero_acceleration;
   std::vector<BodyVelocity> zero_velocities;
   std::unique_ptr<TorqueLimitWorkspace> limit;  // made when a limit is first set
@@ -101,6 +106,9 @@ Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s
   set_settings(std::move(settings));  // makes the scratch
   character_ = std::make_unique<BulletCharacter>(motion_->simulated_model());
   character_->add_to(world_);
+  if (const ContactModel* contact = motion_->contact_model())
+    colliders_ = std::make_unique<CharacterColliders>(*character_, world_, contact->geometry, contact->self_collision,
+                                                      motion_->options().contact);
   restart(0);
   // Two callbacks: the forces are reset to gravity before any callback adds
   // to them (pre_tick_hub.hpp), then the torques are applied.
@@ -111,6 +119,7 @@ Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s
 Tracker::~Tracker() {
   hub_.remove(clear_handle_);
   hub_.remove(hub_handle_);
+  colliders_.reset();  // out of the world before the multibody
   character_->remove_from(world_);
 }
 
@@ -176,9 +185,35 @@ void Tracker::restart(int frame) {
   frame_ = std::clamp(frame, 0, motion_->frame_count() - 1);
   // On the motion followed (theta* under the feed-forward compensation).
   const int valid = target_->nearest_valid_frame(frame_);  // >= 0: DesiredMotion checked
-  character_->set_state(target_->trajectory().state(valid));
+  place(target_->trajectory().state(valid));
   last_valid_frame_ = valid;
   has_previous_ = false;
+}
+
+// Sets the character on `state`; in contact mode, lifted along the world's
+// up until no collider starts inside a static object (two tests: a slope
+// can need a second step), plus a millimetre.
+void Tracker::place(const State& state) {
+  character_->set_state(state);
+  if (!colliders_) return;
+  const btVector3 g = world_.getGravity();
+  const Vec3 up = g.length2() > 0 ? -glm::normalize(Vec3(g.x(), g.y(), g.z())) : Vec3(0, 0, 1);
+  State& placed = scratch_->placed;
+  placed = state;
+  for (int round = 0; round < 3; ++round) {
+    const double lift = clearance_lift_m(world_, *colliders_, up);
+    if (!(lift > 0.0)) return;
+    placed.root_position_world_m += (lift + 1e-3) * up;
+    character_->set_state(placed);
+  }
+}
+
+int Tracker::contact_points(std::span<ContactPoint> out) const {
+  return colliders_ ? read_contact_points(world_, *colliders_, out) : 0;
+}
+
+RootWrench Tracker::root_wrench() const {
+  return RootWrench{block3(scratch_->tau, 0), block3(scratch_->tau, 3)};
 }
 
 void Tracker::report(const std::string& what, const char* recovery) {
@@ -276,7 +311,7 @@ void Tracker::pre_tick(double step_s) {
     // Never feed a non-finite value to Bullet: put the character back on the
     // (valid) desired motion and apply no torque this tick (gravity only).
     std::fill(w.tau.begin(), w.tau.end(), 0.0);
-    character_->set_state(*desired.state);
+    place(*desired.state);
     has_previous_ = false;
     ++status_.resets;
     report(bad, "character reset to the desired pose");

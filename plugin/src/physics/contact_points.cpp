@@ -1,0 +1,56 @@
+#include "physics/contact_points.hpp"
+
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+
+#include "physics/character_colliders.hpp"
+
+namespace pdtrack {
+namespace {
+
+Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+ContactKind kind_of(const btCollisionObject& other, bool same_character) {
+  if (same_character) return ContactKind::self;
+  return other.isStaticOrKinematicObject() ? ContactKind::static_world : ContactKind::dynamic;
+}
+
+}  // namespace
+
+int read_contact_points(const btCollisionWorld& world, const CharacterColliders& colliders,
+                        std::span<ContactPoint> out) {
+  const btDispatcher* dispatcher = world.getDispatcher();
+  int found = 0;
+  for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = const_cast<btDispatcher*>(dispatcher)->getManifoldByIndexInternal(m);
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    const int body_a = colliders.body_of(a), body_b = colliders.body_of(b);
+    if (body_a < 0 && body_b < 0) continue;
+    // Bullet's normal on B points from B towards A: it pushes A out of B.
+    const bool ours_is_a = body_a >= 0;
+    const int body = ours_is_a ? body_a : body_b;
+    const int other_body = ours_is_a ? body_b : body_a;
+    const ContactKind kind = kind_of(ours_is_a ? *b : *a, body_a >= 0 && body_b >= 0);
+    for (int k = 0; k < manifold->getNumContacts(); ++k) {
+      const btManifoldPoint& p = manifold->getContactPoint(k);
+      const double distance = p.getDistance();
+      if (!(distance < 0.0 || p.getAppliedImpulse() > 0.0)) continue;
+      if (found < static_cast<int>(out.size())) {
+        ContactPoint& c = out[static_cast<size_t>(found)];
+        c.body = body;
+        c.other_body = kind == ContactKind::self ? other_body : -1;
+        c.kind = kind;
+        c.point_world_m = from_bt(ours_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB());
+        c.normal_world = (ours_is_a ? 1.0 : -1.0) * from_bt(p.m_normalWorldOnB);
+        c.depth_m = distance < 0.0 ? -distance : 0.0;
+        c.normal_impulse_ns = p.getAppliedImpulse();
+      }
+      ++found;
+    }
+  }
+  return found;
+}
+
+}  // namespace pdtrack

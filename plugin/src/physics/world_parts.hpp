@@ -1,0 +1,41 @@
+#pragma once
+// PhysicsWorld's Bullet parts and the objects it owns (private to physics/).
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btCollisionShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include <memory>
+#include <vector>
+
+#include "pdtrack/physics_world.hpp"
+
+namespace pdtrack {
+
+struct OwnedBody {
+  std::unique_ptr<btCollisionShape> shape;
+  std::unique_ptr<btRigidBody> body;
+};
+
+struct PhysicsWorld::Parts {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  OwnedBody ground;
+  struct PropSlot {
+    OwnedBody object;  // empty when free
+    int generation = 0;
+  };
+  std::vector<PropSlot> props;
+  std::vector<int> free_slots;  // reused lowest-first, for determinism
+  int prop_count = 0;
+
+  ~Parts();
+};
+
+}  // namespace pdtrack

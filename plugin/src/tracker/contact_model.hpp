@@ -1,0 +1,29 @@
+#pragma once
+// The contact half of a TrackedMotion (pdtrack/tracked_motion.hpp): what
+// contact mode needs from the clip, computed once when the motion is
+// prepared and shared by every tracker of it (docs/contacts.md).
+#include <vector>
+
+#include "model/collision_geometry.hpp"
+#include "physics/self_collision.hpp"
+#include "pdtrack/contact.hpp"
+
+namespace pdtrack {
+
+class Trajectory;
+struct Skeleton;
+
+struct ContactModel {
+  SoleFrames soles;                              // from the desired motion's planted feet
+  std::vector<CollisionGeometry> geometry;       // the simulated model's shapes (at its scale)
+  std::vector<CollisionGeometry> desired_geometry;  // the same for the trajectory's model (scale 1)
+  SelfCollisionTable self_collision;
+  FloorFit floor;                                // under the desired motion's planted soles
+};
+
+// `simulated` tracks `trajectory`, which was built on `original`; the rest
+// pose is `skeleton`'s at `scale`.
+ContactModel make_contact_model(const Model& original, const Model& simulated, const Trajectory& trajectory,
+                                const Skeleton& skeleton, double scale, const ContactSettings& settings);
+
+}  // namespace pdtrack
