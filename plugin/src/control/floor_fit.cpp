@@ -59,7 +59,7 @@ struct Plane {
   double distance(const Vec3& p) const { return glm::dot(normal, p) - offset; }
 };
 
-// A sole corner of a planted foot: its world position, and its foot (0 left, 1 right).
+// The sole of a planted foot over one stance: where it stood, and which foot (0 left, 1 right).
 struct Corner {
   Vec3 point;
   int foot;
@@ -73,10 +73,10 @@ struct Corner {
 // (stepping drills), and a capture floor tilted by degrees is less likely
 // than a centimetre between the two ankle markers (docs/contacts.md).
 bool fit_floor_and_feet(std::span<const Corner> corners, bool two_feet, Plane& plane, double& difference) {
-  if (corners.size() < 4) return false;
+  if (corners.size() < 2) return false;
   Vec3 mean(0.0);
   for (const Corner& c : corners) mean += c.point / static_cast<double>(corners.size());
-  constexpr double noise_m = 0.01, slope_prior = 0.01745;  // 1 cm, tan(1 degree)
+  constexpr double noise_m = 0.01, slope_prior = 0.01745;  // a stance between captures to 1 cm; tan(1 degree)
   const int n = two_feet ? 4 : 3;
   double A[16] = {}, r[4] = {};
   for (const Corner& c : corners) {
@@ -133,23 +133,22 @@ FloorFit fit_floor(std::span<const CollisionGeometry> geometry, const Trajectory
       for (const Vec3& p : g.sole_m) samples.push_back({world_point(pose, p), pose.world_from_body * g.sole_down, k, f});
     }
   }
-  // One observation of the floor per stance, not per frame: the frames of
-  // one planted stretch of a foot see the same spot of floor, and counting
-  // each of them would let hundreds of frames of one stance outvote the
-  // level-floor prior of fit_floor_and_feet. Each stance gives its four
-  // corners, averaged over its frames.
+  // One observation of the floor per stance, not per frame or per corner:
+  // the frames of one planted stretch of a foot see the same spot of floor
+  // (hundreds of them would outvote the level-floor prior of
+  // fit_floor_and_feet), and the corners of a sole are level by
+  // construction (the sole's direction is the planted foot's world down),
+  // so they carry no slope, only a bias towards level. Each stance gives
+  // the centre of its sole, averaged over its frames.
   std::vector<Corner> corners;
   for (size_t begin = 0; begin < samples.size();) {
     size_t end = begin;
     while (end < samples.size() && samples[end].foot == samples[begin].foot &&
            samples[end].frame - samples[begin].frame == static_cast<int>((end - begin) / 4))
       end += 4;
-    const double frames = static_cast<double>((end - begin) / 4);
-    for (size_t c = 0; c < 4; ++c) {
-      Vec3 mean(0.0);
-      for (size_t k = begin + c; k < end; k += 4) mean += samples[k].point / frames;
-      corners.push_back({mean, samples[begin].foot});
-    }
+    Vec3 mean(0.0);
+    for (size_t k = begin; k < end; ++k) mean += samples[k].point / static_cast<double>(end - begin);
+    corners.push_back({mean, samples[begin].foot});
     begin = end;
   }
   const bool two_feet = fit.planted_frames[0] > 0 && fit.planted_frames[1] > 0;

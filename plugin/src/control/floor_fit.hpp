@@ -10,7 +10,7 @@
 //  2. each foot's sole direction is the mean world down in the foot's frame
 //     over its planted frames (the clip's ankle-to-toe axis tilts and rolls
 //     by 10-25 degrees against the floor; the sole must not);
-//  3. the floor is the least-squares plane through the sole corners of the
+//  3. the floor is the least-squares plane through the soles of the
 //     planted feet, one observation per stance, with the two feet's height
 //     difference (the capture's ankle markers) and a level-floor prior,
 //     refitted twice without the corners farther than `outlier` from it
@@ -27,7 +27,7 @@ struct FloorFitLimits {
   double planted_speed_m_s = 0.2;
   double planted_band_m = 0.04;
   double outlier_m = 0.02;
-  int min_samples = 8;  // stance corners (four per stance); fewer: FloorFit::fitted = false
+  int min_samples = 2;  // stances (with the level prior, two determine a plane); fewer: FloorFit::fitted = false
 };
 
 // The sole direction of each foot (for collision_geometry), from the
