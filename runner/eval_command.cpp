@@ -20,47 +20,103 @@ struct Options {
   std::string json_file, csv_dir, exr_dir;
 };
 
-int run(const Options& o) {
-  EvaluationConfig c = evaluation_config(o.run);
-  c.keep_errors = !o.csv_dir.empty() || !o.exr_dir.empty();
-  if (!o.json_file.empty()) check_writable(o.json_file, o.run.force);
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Clip> clips = load_run_clips(o.run);
+// One evaluation (isolated or in contact mode): its runs, aggregates and timing.
+struct Evaluated {
   std::vector<Run> runs;
-  {
-    Progress bar("pdtrack eval");
-    runs = evaluate(clips, c, [&](size_t d, size_t n) { bar.update(d, n); });
-  }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<Aggregate> aggregates;
+  std::vector<std::shared_ptr<const TrackedMotion>> prepared;
+  double wall_s = 0;
   long long steps = 0;
-  for (const Run& r : runs) steps += r.steps;
-  const auto aggs = aggregate(runs, c);
+  int divergence_events = 0;
+};
 
-  std::printf("# pdtrack evaluation: %zu clip(s), kp = %g, kv = %.3f, beta = %g, %s differences\n\n", clips.size(),
-              c.settings.gains.kp, c.settings.gains.kv, c.settings.error.beta, std::string(to_string(c.motion.differences)).c_str());
-  std::printf("%s", markdown_tables(aggs, c, clips).c_str());
-  int diverged = 0;
-  for (const Run& r : runs) diverged += r.divergence_events;
-  std::printf("Timing: %lld steps in %.2f s wall (%.0f steps/s, %d threads); divergence events: %d\n", steps, wall_s,
-              steps / wall_s, c.threads, diverged);
-
-  if (!o.json_file.empty()) {
-    write_text_file(o.json_file, evaluation_json(clips, aggs, c, wall_s, steps).dump(2) + "\n");
+Evaluated evaluate_timed(const std::vector<Clip>& clips, const EvaluationConfig& c, const char* label) {
+  Evaluated e;
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    Progress bar(label);
+    e.runs = evaluate(clips, c, [&](size_t d, size_t n) { bar.update(d, n); }, &e.prepared);
   }
+  e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const Run& r : e.runs) {
+    e.steps += r.steps;
+    e.divergence_events += r.divergence_events;
+  }
+  e.aggregates = aggregate(e.runs, c);
+  return e;
+}
+
+void print_timing(const Evaluated& e, int threads) {
+  std::printf("Timing: %lld steps in %.2f s wall (%.0f steps/s, %d threads); divergence events: %d\n", e.steps,
+              e.wall_s, e.steps / e.wall_s, threads, e.divergence_events);
+}
+
+// Each clip's fitted floor and the pairs its own motion penetrates (at the first scale).
+void print_contact_models(const std::vector<Clip>& clips, const Evaluated& e) {
+  std::printf("Floors and self-collision (contact mode, scale %.1f):\n", e.prepared.front()->options().scale);
+  for (size_t k = 0; k < clips.size(); ++k) {
+    const TrackedMotion& m = *e.prepared[k];
+    std::string off;
+    int enabled = 0;
+    for (const PairVerdict& v : m.self_collision_pairs()) {
+      enabled += v.collides() ? 1 : 0;
+      if (v.rule != PairRule::desired_motion) continue;
+      char pair[160];
+      std::snprintf(pair, sizeof pair, "%s%s-%s (%d frames, %.1f cm)", off.empty() ? "" : ", ",
+                    std::string(human_body_name(v.body_a)).c_str(), std::string(human_body_name(v.body_b)).c_str(),
+                    v.frames_penetrating, 100 * v.max_depth_m);
+      off += pair;
+    }
+    std::printf("- %s: %s; %d pairs collide; off for its own motion: %s\n", clips[k].name.c_str(),
+                m.floor().describe().c_str(), enabled, off.empty() ? "none" : off.c_str());
+  }
+  std::printf("\n");
+}
+
+void write_error_files(const Options& o, const std::vector<Clip>& clips, const Evaluated& e, const char* suffix) {
   for (const auto& [dir, exr] : {std::pair{o.csv_dir, false}, std::pair{o.exr_dir, true}}) {
     if (dir.empty()) continue;
     std::filesystem::create_directories(dir);
-    for (const Run& r : runs) {
+    for (const Run& r : e.runs) {
       const Clip& clip = clips[r.clip];
       const Model model = build_human_model(clip.motion.subject, clip.motion.skeleton, r.scale);
-      const std::filesystem::path stem = std::filesystem::path(dir) / run_file_stem(clip, r);
+      const std::filesystem::path stem = std::filesystem::path(dir) / (run_file_stem(clip, r) + suffix);
       if (exr)
         write_error_exr(stem.string() + ".exr", model, r, o.run.force);
       else
         write_error_csv(stem.string() + ".csv", model, r, 1.0 / clip.motion.rate_hz, o.run.force);
     }
   }
+}
+
+int run(const Options& o) {
+  EvaluationConfig contact = evaluation_config(o.run);
+  contact.keep_errors = !o.csv_dir.empty() || !o.exr_dir.empty();
+  // The paper's isolated character always; contact mode beside it when asked.
+  EvaluationConfig c = contact;
+  c.motion.contact.enabled = false;
+  if (!o.json_file.empty()) check_writable(o.json_file, o.run.force);
+
+  const std::vector<Clip> clips = load_run_clips(o.run);
+  const Evaluated isolated = evaluate_timed(clips, c, "pdtrack eval");
+  std::printf("# pdtrack evaluation: %zu clip(s), kp = %g, kv = %.3f, beta = %g, %s differences\n\n", clips.size(),
+              c.settings.gains.kp, c.settings.gains.kv, c.settings.error.beta, std::string(to_string(c.motion.differences)).c_str());
+  std::printf("%s", markdown_tables(isolated.aggregates, c, clips).c_str());
+  print_timing(isolated, c.threads);
+  nlohmann::json json = evaluation_json(clips, isolated.aggregates, c, isolated.wall_s, isolated.steps);
+  write_error_files(o, clips, isolated, "");
+
+  if (contact.motion.contact.enabled) {
+    const Evaluated touching = evaluate_timed(clips, contact, "pdtrack eval --contact");
+    std::printf("\n## Contact mode: the same clips on the ground, with self-collision\n\n");
+    print_contact_models(clips, touching);
+    std::printf("%s", markdown_tables(touching.aggregates, contact, clips).c_str());
+    std::printf("%s", markdown_contact_table(touching.aggregates, contact).c_str());
+    print_timing(touching, contact.threads);
+    json["contact_mode"] = evaluation_json(clips, touching.aggregates, contact, touching.wall_s, touching.steps);
+    write_error_files(o, clips, touching, "_contact");
+  }
+  if (!o.json_file.empty()) write_text_file(o.json_file, json.dump(2) + "\n");
   return 0;
 }
 

@@ -1,6 +1,7 @@
 #include "evaluation.hpp"
 
 #include <atomic>
+#include <optional>
 
 #include "parallel.hpp"
 
@@ -22,7 +23,10 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
              const EvaluationConfig& c) {
   const double scale = motion->options().scale;
   PhysicsWorld world(1.0 / motion->rate_hz(), motion->options().gravity_world_m_s2);
+  if (motion->contact_mode()) world.set_ground(ground_on(motion->floor()));
   Tracker tracker(world, motion, run_settings(method, c));
+  std::optional<ContactMonitor> contact;
+  if (motion->contact_mode()) contact.emplace(tracker);
   const Model& model = tracker.simulated_model();
   const auto bodies = static_cast<size_t>(model.body_count());
 
@@ -39,6 +43,7 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
   std::vector<double> angular(bodies), linear(bodies);
   for (int s = 0; s < run.steps; ++s) {
     world.step();
+    if (contact) contact->add_tick(tracker);
     tracker.read_poses(actual);
     // Always against theta, the unmodified desired motion (Tables 1-2 footnote).
     body_errors(tracker.trajectory().sample(tracker.frame()).poses, actual, angular, linear);
@@ -54,11 +59,13 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
       }
   }
   run.divergence_events = tracker.status().divergence_events;
+  if (contact) run.contact = contact->totals();
   return run;
 }
 
 std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig& c,
-                          const std::function<void(size_t, size_t)>& progress) {
+                          const std::function<void(size_t, size_t)>& progress,
+                          std::vector<std::shared_ptr<const TrackedMotion>>* prepared_out) {
   if (c.methods.empty() || c.scales.empty() || clips.empty()) return {};
   // One prepared motion (models, trajectory) per clip and scale, shared by
   // the methods' runs; prepared here, where a bad clip's exception reaches
@@ -83,6 +90,7 @@ std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig
     const size_t d = done.fetch_add(1) + 1;
     if (progress) progress(d, jobs.size());
   });
+  if (prepared_out) *prepared_out = std::move(prepared);
   return runs;
 }
 
@@ -90,13 +98,14 @@ std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationC
   std::vector<Aggregate> out;
   for (double scale : c.scales)
     for (ErrorMethod m : c.methods) {
-      Aggregate a{m, scale, {}, 0, {}, {}};
+      Aggregate a{m, scale, {}, 0, {}, {}, {}};
       for (const Run& r : runs)  // runs are in clip order within (scale, method)
         if (r.method == m && r.scale == scale) {
           // Strictly greater: the first clip holding the maximum names it.
           if (r.stats.all.max_angular_deg > a.stats.all.max_angular_deg) a.max_angular_at = r.max_angular_at;
           if (r.stats.all.max_linear_cm > a.stats.all.max_linear_cm) a.max_linear_at = r.max_linear_at;
           a.stats.merge(r.stats);
+          a.contact.merge(r.contact);
           a.steps += r.steps;
         }
       out.push_back(a);

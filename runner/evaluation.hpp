@@ -10,6 +10,7 @@
 #include "pdtrack/tracker.hpp"
 #include "control/tracking_metrics.hpp"
 #include "control/trajectory.hpp"
+#include "tracker/contact_metrics.hpp"
 
 namespace pdtrack::cli {
 
@@ -42,6 +43,7 @@ struct Run {
   TrackingStats stats;
   int divergence_events = 0;
   MaxLocation max_angular_at, max_linear_at;  // over all bodies
+  ContactTotals contact;                      // contact mode only (ticks == 0 in isolation)
   // steps x body_count, step-major (kept when EvaluationConfig::keep_errors).
   std::vector<float> angular_deg, linear_cm;
 };
@@ -52,7 +54,8 @@ TrackerSettings run_settings(ErrorMethod method, const EvaluationConfig& config)
 TrackedMotionOptions motion_options(double scale, const EvaluationConfig& config);
 
 // One clip, one method, one scale (the prepared motion's): simulate the
-// whole clip from its first frame. `motion` is prepared with
+// whole clip from its first frame. In contact mode, on a ground at the
+// motion's fitted floor, with the contact measures of every tick. `motion` is prepared with
 // motion_options(scale, config) and may be shared by the runs of the
 // other methods.
 Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_index, ErrorMethod method,
@@ -61,8 +64,12 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
 // All runs, in a fixed order (scale, method, clip), spread over config.threads
 // threads; results do not depend on the thread count. `progress` (optional)
 // is called with (runs done, runs total) from the worker threads.
+// `prepared` (optional) receives the prepared motions, clip-major within
+// each scale (index scale * clips + clip): their floors and self-collision
+// verdicts, for the report.
 std::vector<Run> evaluate(const std::vector<Clip>& clips, const EvaluationConfig& config,
-                          const std::function<void(size_t, size_t)>& progress = {});
+                          const std::function<void(size_t, size_t)>& progress = {},
+                          std::vector<std::shared_ptr<const TrackedMotion>>* prepared = nullptr);
 
 // The combined sequence of all clips for one method and scale.
 struct Aggregate {
@@ -71,6 +78,7 @@ struct Aggregate {
   TrackingStats stats;
   long long steps = 0;
   MaxLocation max_angular_at, max_linear_at;
+  ContactTotals contact;
 };
 std::vector<Aggregate> aggregate(const std::vector<Run>& runs, const EvaluationConfig& config);
 

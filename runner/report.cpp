@@ -89,6 +89,42 @@ std::string markdown_tables(const std::vector<Aggregate>& aggs, const Evaluation
   return out;
 }
 
+std::string markdown_contact_table(const std::vector<Aggregate>& aggs, const EvaluationConfig& c) {
+  std::string out;
+  for (double scale : c.scales) {
+    out += "#### Contact mode, scale " + fmt("%.1f", scale) + "\n\n";
+    out += "| method | foot penetration mean / max | foot skating (clip's own) | self contacts | "
+           "residual root force mean / max | residual root moment mean / max |\n";
+    out += "|---|---|---|---|---|---|\n";
+    for (ErrorMethod m : c.methods) {
+      const Aggregate* a = find(aggs, m, scale);
+      if (!a) continue;
+      const ContactTotals& t = a->contact;
+      out += "| " + method_row_name(m, false) + " | " + fmt("%.2f", 100 * t.mean_penetration_m()) + " / " +
+             fmt("%.2f cm", 100 * t.penetration_max_m) + " | " + fmt("%.1f", 100 * t.mean_skating_m_s()) + " (" +
+             fmt("%.1f) cm/s", 100 * t.mean_desired_skating_m_s()) + " | " + fmt("%.1f /s", t.self_points_per_s()) +
+             " | " + fmt("%.0f", 100 * t.mean_root_force()) + " / " + fmt("%.0f%% BW", 100 * t.root_force_max) +
+             " | " + fmt("%.0f", t.mean_root_moment_nm()) + " / " + fmt("%.0f N m", t.root_moment_max_nm) + " |\n";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+nlohmann::json contact_json(const ContactTotals& t) {
+  return {{"ticks", t.ticks},
+          {"foot_contact_ticks", t.foot_contact_ticks},
+          {"foot_penetration_mean_cm", 100 * t.mean_penetration_m()},
+          {"foot_penetration_max_cm", 100 * t.penetration_max_m},
+          {"foot_skating_mean_cm_s", 100 * t.mean_skating_m_s()},
+          {"clip_foot_skating_mean_cm_s", 100 * t.mean_desired_skating_m_s()},
+          {"self_contact_points_per_s", t.self_points_per_s()},
+          {"residual_root_force_mean_pct_bw", 100 * t.mean_root_force()},
+          {"residual_root_force_max_pct_bw", 100 * t.root_force_max},
+          {"residual_root_moment_mean_nm", t.mean_root_moment_nm()},
+          {"residual_root_moment_max_nm", t.root_moment_max_nm}};
+}
+
 nlohmann::json config_json(const EvaluationConfig& c) {
   nlohmann::json methods = nlohmann::json::array();
   for (auto m : c.methods) methods.push_back(std::string(to_string(m)));
@@ -100,7 +136,8 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"reference", std::string(to_string(c.settings.error.reference))},
           {"differences", std::string(to_string(c.motion.differences))},
           {"velocity", std::string(to_string(c.settings.velocity))},
-          {"model_error_fraction", c.motion.model_error_fraction}};
+          {"model_error_fraction", c.motion.model_error_fraction},
+          {"contact", c.motion.contact.enabled}};
 }
 
 nlohmann::json stats_json(const ErrorStats& s) {
@@ -128,7 +165,7 @@ nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector
                           {"time_s", w.step / clips[w.clip].motion.rate_hz}};
   };
   nlohmann::json results = nlohmann::json::array();
-  for (const Aggregate& a : aggs)
+  for (const Aggregate& a : aggs) {
     results.push_back({{"method", std::string(to_string(a.method))},
                        {"scale", a.scale},
                        {"beta", c.settings.error.beta},
@@ -137,6 +174,8 @@ nlohmann::json evaluation_json(const std::vector<Clip>& clips, const std::vector
                        {"leaf", stats_json(a.stats.leaf)},
                        {"max_angular_at", where(a.max_angular_at)},
                        {"max_linear_at", where(a.max_linear_at)}});
+    if (c.motion.contact.enabled) results.back()["contact"] = contact_json(a.contact);
+  }
   return {{"config", config_json(c)},
           {"clips", jc},
           {"results", results},

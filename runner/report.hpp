@@ -12,6 +12,10 @@ namespace pdtrack::cli {
 std::string markdown_tables(const std::vector<Aggregate>& aggregates, const EvaluationConfig& config,
                             const std::vector<Clip>& clips);
 
+// Contact mode's measures per scale and method (pdtrack eval --contact).
+std::string markdown_contact_table(const std::vector<Aggregate>& aggregates, const EvaluationConfig& config);
+nlohmann::json contact_json(const ContactTotals& totals);
+
 nlohmann::json config_json(const EvaluationConfig& config);
 nlohmann::json stats_json(const ErrorStats& stats);
 // {"config", "clips", "results", "timing"} as issue 5 specifies.

@@ -39,6 +39,9 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
                "A BVH whose Frames: line disagrees with its data: read the data, with a warning (default: refused)");
   sub.add_option("--map", o.map_file, "Skeleton map file (default: chosen by joint names)");
   sub.add_option("--subject", o.subject_file, "Subject file for girths and widths (default: the built-in subject)");
+  sub.add_flag("--contact", o.contact,
+               "Contact mode: collision shapes and self-collision, on a ground at each clip's fitted floor "
+               "(eval: beside the paper's isolated tables)");
   sub.add_flag("--force", o.force, "Overwrite existing output files");
   sub.add_option("--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
 }
@@ -79,6 +82,7 @@ EvaluationConfig evaluation_config(const RunOptions& o) {
   c.settings.velocity = parse_option("--velocity", [&] { return parse_velocity_source(o.velocity); });
   c.motion.differences = parse_option("--differences", [&] { return parse_differences(o.differences); });
   c.motion.model_error_fraction = o.model_error_pct / 100.0;
+  c.motion.contact.enabled = o.contact;
   c.threads = o.threads > 0 ? o.threads : default_thread_count();
   input_options(o);  // the trim too is checked before any clip is loaded
   return c;

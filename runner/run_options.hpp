@@ -21,6 +21,7 @@ struct RunOptions {
   std::string start, end;  // trim: seconds ("1.5", "1.5s") or source frames ("12f")
   bool lowpass = false, force = false;
   bool frames_from_data = false;  // MotionOptions::bvh_frames_from_data
+  bool contact = false;  // contact mode: the ground at each clip's fitted floor, shapes, self-collision
   std::string map_file, subject_file;
   int threads = 0;  // 0: every core (default_thread_count)
 };

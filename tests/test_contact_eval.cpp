@@ -1,0 +1,73 @@
+// `pdtrack eval --contact`: contact mode beside the paper's isolated tables,
+// on every shared clip at both scales.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "test_support.hpp"
+
+#ifdef PDTRACK_CLI
+namespace pdtrack {
+namespace {
+namespace fs = std::filesystem;
+
+std::string run_cli(const std::string& args, int& status) {
+  return test::run_command(std::string(PDTRACK_CLI) + " " + args, status);
+}
+
+// The divergence counts of the "Timing:" lines, in order (isolated, then contact).
+std::vector<int> divergence_counts(const std::string& out) {
+  std::vector<int> counts;
+  const std::regex line("divergence events: ([0-9]+)");
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), line); it != std::sregex_iterator(); ++it)
+    counts.push_back(std::stoi((*it)[1]));
+  return counts;
+}
+
+TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_all.json";
+  int status = 0;
+  const std::string out = run_cli("eval " + (test::shared_dir() / "mocap/cmu").string() + " " +
+                                      (test::shared_dir() / "mocap/deepmimic").string() +
+                                      " --contact --force --json " + json.string() + " 2>&1",
+                                  status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_EQ(divergence_counts(out), (std::vector<int>{0, 0})) << out;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains("contact_mode"));
+  const auto& results = j["contact_mode"]["results"];
+  ASSERT_EQ(results.size(), 6u);  // three methods, two scales
+  for (const auto& r : results) {
+    const auto& c = r["contact"];
+    EXPECT_EQ(c["ticks"], r["steps"]);
+    EXPECT_GT(c["foot_contact_ticks"].get<long long>(), 0);
+    // Measured: 0.05 cm mean at x1.0, 0.15-0.22 at x1.1; the feet stand on the ground.
+    EXPECT_LT(c["foot_penetration_mean_cm"].get<double>(), r["scale"].get<double>() == 1.0 ? 0.2 : 0.5);
+    // The contact-unaware controller's root carries the whole weight: about 100% on average.
+    EXPECT_GT(c["residual_root_force_mean_pct_bw"].get<double>(), 90.0);
+  }
+}
+
+// Contact mode is an addition: the isolated tables printed beside it are
+// the paper's, digit for digit.
+TEST(ContactEval, TheIsolatedTablesAreUnchangedBesideContactMode) {
+  int status = 0;
+  const std::string plain = run_cli("eval --methods local,world --scales 1.0 --end 4 2>/dev/null", status);
+  ASSERT_EQ(status, 0);
+  const std::string both = run_cli("eval --methods local,world --scales 1.0 --end 4 --contact 2>/dev/null", status);
+  ASSERT_EQ(status, 0);
+  const auto cut = [](const std::string& s) { return s.substr(0, s.find("Timing:")); };
+  EXPECT_EQ(cut(plain), cut(both));
+  EXPECT_NE(both.find("## Contact mode"), std::string::npos);
+  EXPECT_NE(both.find("| World Space | "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pdtrack
+#endif
