@@ -1,0 +1,108 @@
+// Contact mode's cost (docs/performance.md): a character's tick on the
+// ground with self-collision against the isolated tick, many characters on
+// one ground, and a crowd that touches. CPU time per tick on this thread;
+// compare benchmarks within one run (--benchmark_enable_random_interleaving=true).
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "bench_support.hpp"
+#include "pdtrack/tracker.hpp"
+
+namespace pdtrack::bench {
+namespace {
+
+double cpu_now_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Clip k of the benchmark (the CMU clips, or the default motion), 4 s of
+// it, moved so that its fitted floor is z = 0 and its root starts at
+// `place` (x, y): every character stands on the one ground.
+RetargetedMotion placed_clip(int k, const Vec3& place) {
+  static const std::vector<std::filesystem::path> files = [] {
+    auto f = cmu_clips();
+    if (f.empty()) f.push_back(default_motion_file());
+    return f;
+  }();
+  RetargetedMotion m = load_clip(files[static_cast<size_t>(k) % files.size()], 4.0);
+  TrackedMotionOptions o;
+  o.contact.enabled = true;
+  const FloorFit floor = TrackedMotion(m, o).floor();
+  const Vec3 start = m.frames.front().root_position_world_m;
+  const Vec3 shift(place.x - start.x, place.y - start.y, -floor.height_at_origin_m);
+  for (State& s : m.frames) s.root_position_world_m += shift;
+  return m;
+}
+
+struct Crowd {
+  PhysicsWorld world{0.01};
+  std::vector<std::unique_ptr<Tracker>> trackers;
+
+  // n characters, `spacing` apart on a grid (or in a row), each on its own
+  // placed clip, in contact mode (or isolated).
+  Crowd(int n, double spacing, bool contact, bool row = false) {
+    if (contact) world.set_ground(Ground{});
+    const int columns = row ? n : static_cast<int>(std::ceil(std::sqrt(n)));
+    for (int k = 0; k < n; ++k) {
+      const Vec3 place(spacing * (k % columns), 8.0 * (k / columns), 0.0);
+      TrackerOptions o;
+      o.motion.contact.enabled = contact;
+      o.settings.loop = true;
+      // The crowd in a row plays one clip (the first), each in its own phase.
+      trackers.push_back(std::make_unique<Tracker>(world, placed_clip(row ? 0 : k, place), o));
+      trackers.back()->restart((k * 37) % 300);
+    }
+  }
+
+  void measure(benchmark::State& st) {
+    const double cpu0 = cpu_now_s();
+    for (auto _ : st) world.step();
+    const double per_tick_s = (cpu_now_s() - cpu0) / static_cast<double>(st.iterations());
+    const auto n = static_cast<double>(trackers.size());
+    st.counters["us_per_char"] = 1e6 * per_tick_s / n;
+    st.counters["realtime_chars"] = n * world.tick_s() / per_tick_s;
+    long divergences = 0;
+    for (const auto& t : trackers) divergences += t->status().divergence_events;
+    st.counters["divergences"] = static_cast<double>(divergences);
+  }
+};
+
+// One character's tick: arg 0 isolated (the paper's), 1 on the ground with self-collision.
+void BM_ContactTick(benchmark::State& st) {
+  Crowd one(1, 0.0, st.range(0) == 1);
+  st.SetLabel(st.range(0) == 1 ? "ground + self-collision" : "isolated");
+  one.measure(st);
+}
+BENCHMARK(BM_ContactTick)->Arg(0)->Arg(1);
+
+// N characters, 3 m apart (they never touch), on one ground.
+void BM_ContactCharactersOnOneGround(benchmark::State& st) {
+  Crowd crowd(static_cast<int>(st.range(0)), 3.0, true);
+  crowd.measure(st);
+}
+BENCHMARK(BM_ContactCharactersOnOneGround)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+
+// Ten characters in a row, 0.5 m apart on one clip: their arms and legs meet.
+void BM_ContactCrowdThatTouches(benchmark::State& st) {
+  Crowd crowd(10, 0.5, true, true);
+  crowd.measure(st);
+  // The characters' contact points with each other after the run.
+  long contacts = 0;
+  std::vector<ContactPoint> points(256);
+  for (const auto& t : crowd.trackers)
+    for (int k = 0, n = std::min(t->contact_points(points), 256); k < n; ++k)
+      contacts += points[static_cast<size_t>(k)].kind == ContactKind::dynamic;
+  st.counters["contacts_between"] = static_cast<double>(contacts);
+}
+BENCHMARK(BM_ContactCrowdThatTouches)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pdtrack::bench
