@@ -14,16 +14,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <malloc.h>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -38,7 +34,6 @@
 
 namespace pdtrack::cli {
 namespace {
-namespace fs = std::filesystem;
 
 struct Options {
   RunOptions run;  // eval's: the clips, the methods, the tracker's settings, one scale, the rate, the threads
