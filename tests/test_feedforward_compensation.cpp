@@ -5,7 +5,10 @@
 // sharing per beta, and the runner's metrics against theta.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +31,22 @@
 #include "synthetic_motion.hpp"
 #include "test_support.hpp"
 #include "tracker/desired_motion.hpp"
+
+// Every allocation of this test binary, counted while `counting` is set (the
+// tick's, below).
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+// Out of line: inlined, g++ 12 takes the free() below for a mismatch with
+// the new-expressions it sees (-Wmismatched-new-delete).
+[[gnu::noinline]] void* operator new(std::size_t n) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pdtrack {
 namespace {
@@ -457,6 +476,39 @@ TEST(FeedforwardCompensation, ThetaStarIsSharedPerBetaAndMadeWhenSet) {
   for (auto& t : threads) t.join();
   for (const auto& g : got) EXPECT_EQ(g, got[0]);
   EXPECT_NE(got[0], fresh->desired());
+}
+
+// theta* is made at set time: the tracker's tick allocates nothing under the
+// feed-forward compensation (nor under World, for comparison), counted
+// between a callback before the tracker's (clear_forces) and one after it.
+TEST(FeedforwardCompensation, TheTickAllocatesNothing) {
+  for (ErrorMethod method : {ErrorMethod::feedforward_compensation, ErrorMethod::world}) {
+    TrackerOptions options;
+    options.motion.scale = 1.1;
+    options.settings.error.method = method;
+    PhysicsWorld world;
+    Tracker tracker(world, test::synthetic_motion(2.0, 0.6), options);
+    const int start = world.pre_tick().add([](double) { counting = true; }, TickPhase::clear_forces);
+    const int stop = world.pre_tick().add([](double) { counting = false; });
+    for (int k = 0; k < 5; ++k) world.step();  // the first ticks (no previous measurement yet)
+    // The count works: a new beta makes a new theta*, here, at set time.
+    allocations = 0;
+    counting = true;
+    tracker.set_beta(0.9);
+    counting = false;
+    const long at_set = allocations.exchange(0);
+    for (int k = 0; k < 100; ++k) world.step();
+    counting = false;
+    world.pre_tick().remove(start);
+    world.pre_tick().remove(stop);
+    EXPECT_EQ(allocations.load(), 0) << to_string(method);
+    EXPECT_EQ(tracker.status().divergence_events, 0);
+    if (method == ErrorMethod::feedforward_compensation) {
+      EXPECT_GT(at_set, 0);
+    } else {
+      EXPECT_EQ(at_set, 0);  // World makes nothing for a new beta
+    }
+  }
 }
 
 // A live switch between all four methods, and back: bounded, never diverging.
