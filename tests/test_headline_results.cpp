@@ -21,18 +21,19 @@
 namespace pdtrack {
 namespace {
 
-// The clips this test runs, from both of the set's skeleton conventions
-// (MotionBuilder's 02_01, Daz's 135_04 and 88_06): 1542 steps a run, a
-// seventh of the set, to keep the test to a few seconds under the
-// sanitizers. Their measured means, from
-//   build/bin/pdtrack eval ../shared/mocap/cmu/{02_01,135_04,88_06}.bvh --json out.json
-// (the tables' command on these clips; this test reproduces them to the
-// last digit):
-const char* const clip_files[] = {"02_01.bvh", "135_04.bvh", "88_06.bvh"};
-constexpr double local_angular_deg_x10 = 1.2010499603190505;
-constexpr double world_angular_deg_x10 = 1.125252458222391;
-constexpr double world_linear_cm_x11 = 3.817682990691689;
-constexpr double lincomp_linear_cm_x11 = 3.349999253412752;
+// All eight shared CMU clips (both skeleton conventions, 10392 steps a run),
+// as docs/results.md's tables: 1.0 s of CPU in a Release build, 3.1 s under
+// the sanitizers (Bullet, a system library, runs uninstrumented). Their means,
+// from the tables' command
+//   build/bin/pdtrack eval ../shared/mocap/cmu --json out.json
+// (this test reproduces them to the last digit):
+const char* const clip_files[] = {"02_01.bvh",  "02_05.bvh",  "135_03.bvh", "135_04.bvh",
+                                  "135_05.bvh", "135_07.bvh", "135_09.bvh", "88_06.bvh"};
+constexpr int steps_per_run = 10392;
+constexpr double local_angular_deg_x10 = 0.7792313689109567;
+constexpr double world_angular_deg_x10 = 0.7218062051379136;
+constexpr double world_linear_cm_x11 = 3.770983573035078;
+constexpr double lincomp_linear_cm_x11 = 3.01578005531341;
 
 struct Means {
   double angular_deg = 0, linear_cm = 0;
@@ -80,16 +81,16 @@ TEST(HeadlineResults, WorldBeatsLocalAtOriginalSizeAndLinearCompensationBeatsWor
   std::printf("x1.0 mean angular: Local %.17g, World %.17g deg\n", local.angular_deg, world.angular_deg);
   std::printf("x1.1 mean linear: World %.17g, Linear Comp %.17g cm (%lld samples a run)\n", world_x11.linear_cm,
               lincomp_x11.linear_cm, local.samples);
-  EXPECT_EQ(local.samples, 1542 * 18);
+  EXPECT_EQ(local.samples, steps_per_run * 18LL);
 
   // World's mean angular error below Local's at x1.0.
-  const double margin_angular = local_angular_deg_x10 - world_angular_deg_x10;  // 0.0758 deg measured
+  const double margin_angular = local_angular_deg_x10 - world_angular_deg_x10;  // 0.0574 deg measured
   EXPECT_LT(world.angular_deg, local.angular_deg - 0.5 * margin_angular);
   EXPECT_NEAR(local.angular_deg, local_angular_deg_x10, 2 * margin_angular);
   EXPECT_NEAR(world.angular_deg, world_angular_deg_x10, 2 * margin_angular);
 
   // Linear Compensation's mean linear error below World's at x1.1.
-  const double margin_linear = world_linear_cm_x11 - lincomp_linear_cm_x11;  // 0.468 cm measured
+  const double margin_linear = world_linear_cm_x11 - lincomp_linear_cm_x11;  // 0.755 cm measured
   EXPECT_LT(lincomp_x11.linear_cm, world_x11.linear_cm - 0.5 * margin_linear);
   EXPECT_NEAR(world_x11.linear_cm, world_linear_cm_x11, 2 * margin_linear);
   EXPECT_NEAR(lincomp_x11.linear_cm, lincomp_linear_cm_x11, 2 * margin_linear);
