@@ -11,16 +11,18 @@ if(_sandbox_missing)
 endif()
 
 # The display-free part: meshes, camera, picking, statistics, key scripts,
-# image files. Unit-tested without a window (sandbox/tests).
+# image files, the simulation (tracker, props, contact measures), aiming, the floor's geometry. Unit-tested without a window (sandbox/tests).
 add_library(pdtrack_sandbox_core STATIC
   src/camera.cpp
   src/clip_loader.cpp
   src/error_monitor.cpp
+  src/floor_geometry.cpp
   src/image_files.cpp
   src/key_script.cpp
   src/meshes.cpp
   src/picking.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/throwing.cpp)
 target_include_directories(pdtrack_sandbox_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(pdtrack_sandbox_core PRIVATE -Wall -Wextra)
 target_link_libraries(pdtrack_sandbox_core PUBLIC pdtrack::internal PkgConfig::STB OpenEXR::OpenEXR)

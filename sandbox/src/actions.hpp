@@ -27,6 +27,11 @@ enum class Action {
   toggle_targets,
   toggle_panel,
   reset_camera,
+  toggle_contact,        // contact mode on / off (rebuilds the tracker)
+  throw_ball,            // at the centre of the view, at the panel's speed
+  drop_box,              // above the character's shoulders
+  clear_props,
+  toggle_contact_points, // draw the contact points and normals
   quit,
   // The panel's controls that set a value (Command::value).
   set_beta,            // beta in [0, 1]
@@ -34,6 +39,7 @@ enum class Action {
   set_reference,       // a pdtrack::ReferenceFrame, as a number
   select_clip,         // the clip's index
   set_push_impulse,    // N s
+  set_throw_speed,     // m/s
   reset_stats,
   toggle_simulated,
   toggle_desired,

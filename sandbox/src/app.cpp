@@ -9,6 +9,7 @@
 
 #include "clip_loader.hpp"
 #include "picking.hpp"
+#include "throwing.hpp"
 
 namespace sandbox {
 namespace {
@@ -42,7 +43,12 @@ App::App(const Options& options)
   window_.set_sink(&input_);
   script_ = parse_key_script(options_.keys);
   clicks_ = parse_click_script(options_.clicks);
+  drags_ = parse_drag_script(options_.drags);
+  if (!options_.camera.empty()) camera_.set_start(parse_camera_start(options_.camera));
   view_.panel = !options_.hide_panel;
+  view_.contacts = options_.show_contacts;
+  if (options_.contacts_tab) ui_.select_contacts_tab();
+  if (options_.throw_speed_m_s > 0) view_.throw_speed_m_s = float(options_.throw_speed_m_s);
   view_.targets = options_.show_targets;
   view_.desired = !options_.hide_desired;
   view_.simulated = !options_.hide_simulated;
@@ -132,8 +138,28 @@ void App::perform(const Command& command) {
       camera_snapped_ = false;
       break;
     case Action::quit: quit_ = true; break;
+    case Action::toggle_contact:
+      sim_->set_contact(!sim_->settings().contact);
+      character_changed();
+      break;
+    case Action::throw_ball:
+      // At the point the camera looks at: the centre of the view (of the
+      // part the panel leaves free).
+      throw_along({camera_.eye_world_m(), glm::normalize(camera_.target_world_m() - camera_.eye_world_m())},
+                  view_.throw_speed_m_s, "key");
+      break;
+    case Action::drop_box:
+      sim_->drop_box();
+      std::printf("frame %lld drop box props %d\n", frame_, int(sim_->props().size()));
+      std::fflush(stdout);
+      break;
+    case Action::clear_props: sim_->clear_props(); break;
+    case Action::toggle_contact_points: view_.contacts = !view_.contacts; break;
+    case Action::set_throw_speed:
+      view_.throw_speed_m_s = float(std::clamp(command.value, min_throw_speed_m_s, max_throw_speed_m_s));
+      break;
     case Action::set_push_impulse: view_.push_impulse_ns = float(command.value); break;
-    case Action::reset_stats: sim_->errors().reset(); break;
+    case Action::reset_stats: sim_->reset_measures(); break;
     case Action::toggle_simulated: view_.simulated = !view_.simulated; break;
     case Action::toggle_desired: view_.desired = !view_.desired; break;
     case Action::toggle_shadows: view_.shadows = !view_.shadows; break;
@@ -159,13 +185,61 @@ void App::click(double x, double y) {
   std::fflush(stdout);
 }
 
+void App::throw_at(double x, double y, double speed_m_s) {
+  int w = 0, h = 0;
+  window_.window_size(w, h);
+  if (w <= 0 || h <= 0) return;
+  throw_along(camera_.ray_through(x, y, w, h), speed_m_s > 0 ? speed_m_s : view_.throw_speed_m_s,
+              speed_m_s > 0 ? "drag" : "click");
+}
+
+FloorPlane App::floor() const {
+  const pdtrack::FloorFit f = sim_->tracker().motion().floor();  // z = 0 in isolation
+  return {f.normal_world, f.offset_m};
+}
+
+void App::throw_along(const Ray& ray, double speed_m_s, const char* how) {
+  glm::dvec3 target = ray.origin_world_m + 10.0 * ray.direction_world;
+  const char* at = "nothing";
+  const FloorPlane plane = floor();
+  if (const auto hit = pick_body(ray, sim_->tracker().simulated_model(), simulated_meshes_, simulated_poses_)) {
+    target = hit->point_world_m;
+    at = sim_->tracker().simulated_model().body(hit->body).name.c_str();
+  } else if (const double towards = glm::dot(plane.normal_world, ray.direction_world); towards < -1e-6) {
+    const double s = (plane.offset_m - glm::dot(plane.normal_world, ray.origin_world_m)) / towards;
+    if (s > 0 && s < 50) {
+      target = ray.origin_world_m + s * ray.direction_world;
+      at = "floor";
+    }
+  }
+  // Half a metre in front of the eye: not inside the near plane.
+  const glm::dvec3 from = ray.origin_world_m + 0.5 * ray.direction_world;
+  const glm::dvec3 velocity = aim_velocity(from, target, speed_m_s, sim_->gravity_world());
+  sim_->add_prop(pdtrack::projectile(from, velocity));
+  std::printf("frame %lld throw %s speed_m_s %.1f at %s target %.3f %.3f %.3f props %d\n", frame_, how, speed_m_s, at,
+              target.x, target.y, target.z, int(sim_->props().size()));
+  std::fflush(stdout);
+}
+
+void App::print_hits() {
+  for (const PropHit& h : sim_->take_hits())
+    std::printf("frame %lld hit body %s by prop impulse_ns %.3f depth_mm %.2f tick %lld\n", frame_,
+                sim_->tracker().simulated_model().body(h.body).name.c_str(), h.normal_impulse_ns, 1e3 * h.depth_m, h.tick);
+  std::fflush(stdout);
+}
+
 void App::print_status(const std::string& event) const {
   // One machine-readable line per scripted event; the tests read it. The
   // method is the one the panel shows (reported_method).
-  std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld linear_cm %.3f\n",
+  const auto contact = sim_->contact_measures();
+  std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld linear_cm %.3f "
+              "contact %d props %d floor_z %.4f penetration_mm %.3f root_force_pct %.3f\n",
               frame_, event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
               sim_->settings().tracker.error.beta, sim_->settings().tracker.gains.kp, view_.paused ? 1 : 0, sim_->ticks(),
-              sim_->errors().latest(ErrorMonitor::linear_all));
+              sim_->errors().latest(ErrorMonitor::linear_all), sim_->tracker().contact_mode() ? 1 : 0,
+              int(sim_->props().size()), sim_->tracker().motion().floor().height_at_origin_m,
+              contact ? 1e3 * contact->totals.mean_penetration_m() : 0.0,
+              contact ? 100 * contact->totals.mean_root_force() : 0.0);
   std::fflush(stdout);
 }
 
@@ -200,7 +274,7 @@ void App::render_frame(double elapsed_s) {
     // The camera follows the desired pelvis on the ground plane, eased so
     // that the clip's root motion does not shake the view.
     const glm::dvec3 pelvis = desired_poses_[pdtrack::pelvis].origin_world_m;
-    const glm::dvec3 goal(pelvis.x, pelvis.y, 0.85);
+    const glm::dvec3 goal(pelvis.x, pelvis.y, floor().height_at(pelvis.x, pelvis.y) + camera_.start().follow_height_m);
     const glm::dvec3 eased = goal + (camera_.follow_point_world_m() - goal) * std::exp(-3.0 * elapsed_s);
     camera_.set_follow_point(camera_snapped_ ? eased : goal);
     camera_snapped_ = true;
@@ -221,6 +295,12 @@ void App::render_frame(double elapsed_s) {
   if (view_.targets && sim_->settings().tracker.error.method == pdtrack::ErrorMethod::linear_compensation)
     v.compensation = sim_->tracker().compensation();
   v.highlighted_body = pushed_body_;
+  v.floor = floor();
+  prop_draws_.clear();
+  for (const PropEntry& p : sim_->props())
+    prop_draws_.push_back({p.prop.shape, p.prop.half_extents_m, p.prop.radius_m, p.prop.length_m, sim_->prop_pose(p, alpha)});
+  v.props = prop_draws_;
+  if (view_.contacts) v.contacts = sim_->contact_points();
   renderer_.render(v, fb_w, fb_h);
   if (exr_pending_) save_exr();
 }
@@ -236,6 +316,13 @@ void App::deliver_scripted_events() {
     const ScriptedClick& c = clicks_[next_click_++];
     input_.on_mouse_button(GLFW_MOUSE_BUTTON_LEFT, true, c.x_px, c.y_px);
     input_.on_mouse_button(GLFW_MOUSE_BUTTON_LEFT, false, c.x_px, c.y_px);
+  }
+  while (next_drag_ < drags_.size() && drags_[next_drag_].frame <= frame_) {
+    const ScriptedDrag& d = drags_[next_drag_++];
+    input_.on_cursor(d.from_x_px, d.from_y_px);
+    input_.on_mouse_button(GLFW_MOUSE_BUTTON_RIGHT, true, d.from_x_px, d.from_y_px);
+    input_.on_cursor(d.to_x_px, d.to_y_px);
+    input_.on_mouse_button(GLFW_MOUSE_BUTTON_RIGHT, false, d.to_x_px, d.to_y_px);
   }
 }
 
@@ -258,6 +345,7 @@ int App::run() {
     // A long stall (a dragged window, a breakpoint) is not physics time.
     const double elapsed_s = fixed_dt > 0 ? fixed_dt : std::min(wall_s, 0.25);
     if (!view_.paused) sim_->advance(elapsed_s);
+    print_hits();
     const RealTimeReport& rt = sim_->real_time();
     if (fixed_dt == 0 && !rt.real_time && !reported_slow_)
       std::fprintf(stderr,
@@ -279,6 +367,7 @@ int App::run() {
     ctx.kp_choices = kp_choices;
     ctx.frames_per_s = frames_per_s_;
     ctx.fixed_step_s = fixed_dt;
+    ctx.throw_drag = input_.throw_drag();
     const PanelOutput panel = ui_.draw(*sim_, view_, ctx);
     int win_w = 0, win_h = 0;
     window_.window_size(win_w, win_h);
@@ -303,9 +392,10 @@ int App::run() {
   }
   const RealTimeReport& rt = sim_->real_time();
   std::printf("done frames %lld ticks %lld method %s clip_time %.2f gl_errors %d divergences %d "
-              "physics_ms_per_tick %.3f frame_ms %.1f ticks_dropped_per_s %d\n",
+              "physics_ms_per_tick %.3f frame_ms %.1f ticks_dropped_per_s %d contact %d props %d\n",
               frame_, sim_->ticks(), reported_method(*sim_).c_str(), sim_->clip_time_s(), gl_check_.errors(),
-              sim_->tracker().status().divergence_events, rt.physics_ms_per_tick, rt.frame_ms, rt.ticks_dropped);
+              sim_->tracker().status().divergence_events, rt.physics_ms_per_tick, rt.frame_ms, rt.ticks_dropped,
+              sim_->tracker().contact_mode() ? 1 : 0, int(sim_->props().size()));
   if (options_.check_gl && gl_check_.errors() > 0) {
     std::fprintf(stderr, "pdtrack-sandbox: %d GL errors\n", gl_check_.errors());
     return 3;

@@ -30,6 +30,7 @@ class App final : public Controls {
   // The one dispatch: keys, scripted keys and the panel all end here.
   void perform(const Command& command) override;
   void click(double x_px, double y_px) override;
+  void throw_at(double x_px, double y_px, double speed_m_s) override;
   void add_clips(const std::vector<std::filesystem::path>& files) override;
 
  private:
@@ -37,6 +38,11 @@ class App final : public Controls {
   void character_changed();     // the tracker was rebuilt: new models, new meshes
   void set_scale(double scale);  // rebuilds the tracker at the same clip frame
   void render_frame(double elapsed_s);
+  // A ball from just in front of the eye, aimed (throwing.hpp) at the first
+  // thing along `ray`: the simulated character, else the floor, else a point 10 m out.
+  void throw_along(const Ray& ray, double speed_m_s, const char* how);
+  void print_hits();
+  FloorPlane floor() const;
   void save_exr();
   void print_status(const std::string& event) const;
 
@@ -57,12 +63,14 @@ class App final : public Controls {
   std::unique_ptr<Simulation> sim_;
   std::vector<Mesh> simulated_meshes_, desired_meshes_;  // also the picker's
   std::vector<pdtrack::BodyPose> simulated_poses_, desired_poses_;
+  std::vector<PropDraw> prop_draws_;
 
   void deliver_scripted_events();
 
   std::vector<ScriptedKey> script_;
   std::vector<ScriptedClick> clicks_;
-  size_t next_scripted_ = 0, next_click_ = 0;
+  std::vector<ScriptedDrag> drags_;
+  size_t next_scripted_ = 0, next_click_ = 0, next_drag_ = 0;
   long long frame_ = 0;
   bool quit_ = false, exr_pending_ = false, camera_snapped_ = false;
   int pushed_body_ = -1;

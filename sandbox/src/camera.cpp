@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -26,8 +30,28 @@ void OrbitCamera::zoom(double wheel_steps) { distance_m_ = std::clamp(distance_m
 
 void OrbitCamera::reset() {
   const double shift = lens_shift_ndc_x_;
+  const CameraStart start = start_;
   *this = OrbitCamera{};
+  set_start(start);
   lens_shift_ndc_x_ = shift;
+}
+
+void OrbitCamera::set_start(const CameraStart& start) {
+  start_ = start;
+  yaw_rad_ = start.yaw_rad;
+  pitch_rad_ = std::clamp(start.pitch_rad, -0.2, 1.5);
+  distance_m_ = std::clamp(start.distance_m, 0.5, 30.0);
+}
+
+CameraStart parse_camera_start(std::string_view text) {
+  const std::string t(text);
+  double yaw_deg = 0, pitch_deg = 0, distance = 0, height = 0;
+  char tail = 0;
+  if (std::sscanf(t.c_str(), "%lf:%lf:%lf:%lf%c", &yaw_deg, &pitch_deg, &distance, &height, &tail) != 4 ||
+      !(distance > 0))
+    throw std::invalid_argument("--camera: '" + t + "' is not YAW:PITCH:DISTANCE:HEIGHT (degrees, m; distance > 0)");
+  constexpr double rad = std::numbers::pi / 180.0;
+  return {yaw_deg * rad, pitch_deg * rad, distance, height};
 }
 
 glm::dvec3 OrbitCamera::eye_world_m() const {

@@ -2,9 +2,23 @@
 // An orbit camera for the Z-up world (pdtrack's convention): it looks at a
 // target from yaw/pitch/distance, the target following the character's
 // pelvis on the ground plane plus a user pan offset.
+#include <string_view>
+
 #include <glm/glm.hpp>
 
 namespace sandbox {
+
+// Where the camera starts (and Home puts it back): the orbit's angles and
+// distance, and the height above the floor of the point it follows.
+struct CameraStart {
+  double yaw_rad = 1.85;  // azimuth of the eye about +z from +x (pi/2: in front of a character facing +y)
+  double pitch_rad = 0.18;
+  double distance_m = 3.3;
+  double follow_height_m = 0.85;  // above the floor, under the desired pelvis
+};
+// "YAW:PITCH:DISTANCE:HEIGHT" (degrees, degrees, m, m); throws
+// std::invalid_argument naming the text when it is not that.
+CameraStart parse_camera_start(std::string_view text);
 
 struct Ray {
   glm::dvec3 origin_world_m;
@@ -17,7 +31,9 @@ class OrbitCamera {
   void orbit(double dx_px, double dy_px);
   void pan(double dx_px, double dy_px, double height_px);
   void zoom(double wheel_steps);
-  void reset();
+  void reset();  // back to the start (set_start), the pan undone
+  void set_start(const CameraStart& start);
+  const CameraStart& start() const { return start_; }
 
   // Where the camera looks before the pan offset (e.g. the pelvis on the ground).
   void set_follow_point(const glm::dvec3& point_world_m) { follow_world_m_ = point_world_m; }
@@ -38,11 +54,12 @@ class OrbitCamera {
   Ray ray_through(double x_px, double y_px, double width_px, double height_px) const;
 
  private:
+  CameraStart start_;
   // Azimuth of the eye about +z from +x: pi/2 is in front of a character
   // facing +y; a little more puts it slightly to the character's left (-x).
-  double yaw_rad_ = 1.85;
-  double pitch_rad_ = 0.18;  // elevation of the eye
-  double distance_m_ = 3.3;
+  double yaw_rad_ = start_.yaw_rad;
+  double pitch_rad_ = start_.pitch_rad;  // elevation of the eye
+  double distance_m_ = start_.distance_m;
   double fov_y_rad_ = 0.7;
   glm::dvec3 follow_world_m_{0.0, 0.0, 0.85};
   glm::dvec3 pan_world_m_{0.0};

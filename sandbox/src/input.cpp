@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "throwing.hpp"
+
 namespace sandbox {
 
 std::span<const KeyBinding> key_bindings() {
@@ -24,8 +26,13 @@ std::span<const KeyBinding> key_bindings() {
       {GLFW_KEY_G, Action::cycle_gains, "G", "cycle the gains kp (kv = 2 sqrt kp)"},
       {GLFW_KEY_F12, Action::save_exr, "F12", "save the frame as OpenEXR (colour + depth)"},
       {GLFW_KEY_T, Action::toggle_targets, "T", "show Linear Compensation targets z_i, theta'_i"},
+      {GLFW_KEY_C, Action::toggle_contact, "C", "contact mode on / off (off: the paper's isolated character)"},
+      {GLFW_KEY_B, Action::throw_ball, "B", "throw a ball from the camera at the centre of the view"},
+      {GLFW_KEY_X, Action::drop_box, "X", "drop a box on the character"},
+      {GLFW_KEY_K, Action::clear_props, "K", "remove the balls and boxes"},
+      {GLFW_KEY_O, Action::toggle_contact_points, "O", "show contact points and normals"},
       {GLFW_KEY_TAB, Action::toggle_panel, "Tab", "show / hide the panel"},
-      {GLFW_KEY_C, Action::reset_camera, "C", "reset the camera"},
+      {GLFW_KEY_HOME, Action::reset_camera, "Home", "reset the camera"},
       {GLFW_KEY_ESCAPE, Action::quit, "Esc", "quit"},
   };
   return table;
@@ -41,14 +48,20 @@ void Input::on_key(int glfw_key, int) {
 
 void Input::on_mouse_button(int button, bool pressed, double x, double y) {
   if (pressed) {
-    drag_ = button == GLFW_MOUSE_BUTTON_LEFT ? Drag::orbit : Drag::pan;
+    drag_ = button == GLFW_MOUSE_BUTTON_LEFT ? Drag::orbit : button == GLFW_MOUSE_BUTTON_RIGHT ? Drag::throw_ball : Drag::pan;
     last_x_ = press_x_ = x;
     last_y_ = press_y_ = y;
     moved_ = false;
+    if (drag_ == Drag::throw_ball) throw_drag_ = {true, x, y, x, y, 0.0};
     return;
   }
   // A left press and release within a few pixels is a click, not an orbit.
   if (drag_ == Drag::orbit && button == GLFW_MOUSE_BUTTON_LEFT && !moved_) controls_.click(x, y);
+  if (drag_ == Drag::throw_ball && button == GLFW_MOUSE_BUTTON_RIGHT) {
+    on_cursor(x, y);
+    controls_.throw_at(press_x_, press_y_, moved_ ? throw_drag_.speed_m_s : 0.0);
+    throw_drag_ = {};
+  }
   drag_ = Drag::none;
 }
 
@@ -57,9 +70,14 @@ void Input::on_cursor(double x, double y) {
   last_x_ = x;
   last_y_ = y;
   if (drag_ == Drag::none) return;
-  if (std::hypot(x - press_x_, y - press_y_) > 4.0) moved_ = true;
+  const double dragged_px = std::hypot(x - press_x_, y - press_y_);
+  if (dragged_px > 4.0) moved_ = true;
   if (!moved_) return;
-  if (drag_ == Drag::orbit) {
+  if (drag_ == Drag::throw_ball) {
+    throw_drag_.to_x_px = x;
+    throw_drag_.to_y_px = y;
+    throw_drag_.speed_m_s = throw_speed_from_drag(dragged_px);
+  } else if (drag_ == Drag::orbit) {
     camera_.orbit(dx, dy);
   } else {
     int w = 0, h = 0;

@@ -31,6 +31,8 @@ std::optional<int> glfw_key_from_name(std::string_view name) {
   if (n == "bracketleft") return GLFW_KEY_LEFT_BRACKET;
   if (n == "bracketright") return GLFW_KEY_RIGHT_BRACKET;
   if (n == "escape") return GLFW_KEY_ESCAPE;
+  if (n == "home") return GLFW_KEY_HOME;
+  if (n == "tab") return GLFW_KEY_TAB;
   return std::nullopt;
 }
 
@@ -79,6 +81,27 @@ std::vector<ScriptedClick> parse_click_script(std::string_view script) {
   }
   std::stable_sort(clicks.begin(), clicks.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
   return clicks;
+}
+
+std::vector<ScriptedDrag> parse_drag_script(std::string_view script) {
+  std::vector<ScriptedDrag> drags;
+  size_t pos = 0;
+  while (pos < script.size()) {
+    size_t comma = script.find(',', pos);
+    if (comma == std::string_view::npos) comma = script.size();
+    const std::string entry(script.substr(pos, comma - pos));
+    pos = comma + 1;
+    if (entry.empty()) continue;
+    ScriptedDrag d;
+    char tail = 0;
+    if (std::sscanf(entry.c_str(), "%lf:%lf-%lf:%lf@%d%c", &d.from_x_px, &d.from_y_px, &d.to_x_px, &d.to_y_px, &d.frame,
+                    &tail) != 5 ||
+        d.frame < 0)
+      throw std::invalid_argument("--drags: '" + entry + "' is not X0:Y0-X1:Y1@FRAME");
+    drags.push_back(d);
+  }
+  std::stable_sort(drags.begin(), drags.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  return drags;
 }
 
 }  // namespace sandbox

@@ -23,8 +23,18 @@ struct ScriptedClick {
 };
 std::vector<ScriptedClick> parse_click_script(std::string_view script);
 
+// Scripted right drags "320:180-420:180@60": a right press at the first
+// point, the cursor moved to the second, the release there, all at one
+// frame (the input throws a ball; docs/sandbox.md).
+struct ScriptedDrag {
+  int frame = 0;
+  double from_x_px = 0, from_y_px = 0, to_x_px = 0, to_y_px = 0;
+};
+std::vector<ScriptedDrag> parse_drag_script(std::string_view script);
+
 // Key names: a digit or letter, F1..F12, "space", "period" (or "."),
-// "[", "]" (or "bracketleft", "bracketright"), "escape". Case-insensitive.
+// "[", "]" (or "bracketleft", "bracketright"), "escape", "home", "tab".
+// Case-insensitive.
 std::optional<int> glfw_key_from_name(std::string_view name);
 
 // Throws std::invalid_argument naming the bad entry. Sorted by frame, stable.

@@ -161,6 +161,23 @@ Mesh unit_sphere_mesh(int around, int rings) {
   return m;
 }
 
+Mesh unit_box_mesh() {
+  Mesh m;
+  // Each face its own four vertices (flat normals), counter-clockwise from outside.
+  for (int axis = 0; axis < 3; ++axis)
+    for (float sign : {-1.0f, 1.0f}) {
+      glm::vec3 n(0.0f), u(0.0f), v(0.0f);
+      n[axis] = sign;
+      u[(axis + 1) % 3] = 1.0f;
+      v[(axis + 2) % 3] = sign;  // u x v = sign * n-axis: outward
+      const auto base = std::uint32_t(m.vertices.size());
+      for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+        m.vertices.push_back({n + c.x * u + c.y * v, n});
+      m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+  return m;
+}
+
 std::vector<glm::vec3> ground_grid_lines(float half_extent_m, float spacing_m) {
   std::vector<glm::vec3> lines;
   const int n = int(std::floor(half_extent_m / spacing_m));

@@ -36,6 +36,8 @@ Mesh solid_mesh(const pdtrack::Solid& solid, const Tessellation& t = {});
 // and a unit sphere (radius 1, centred) for target points.
 Mesh unit_cylinder_mesh(int around = 12);
 Mesh unit_sphere_mesh(int around = 16, int rings = 8);
+// A cube of half extent 1 centred on the origin (props' boxes).
+Mesh unit_box_mesh();
 
 // Line segments (pairs of points) of a square grid on the ground z = 0.
 std::vector<glm::vec3> ground_grid_lines(float half_extent_m, float spacing_m);

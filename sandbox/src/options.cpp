@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "throwing.hpp"
+
 namespace sandbox {
 
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
@@ -22,6 +24,14 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--kp", kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
   app.add_option("--keys", o.keys, "scripted keys KEY@FRAME,... e.g. \"2@50,3@100,F12@110\"");
   app.add_option("--clicks", o.clicks, "scripted left clicks X:Y@FRAME,... (window coordinates): push the body there");
+  app.add_option("--drags", o.drags, "scripted right drags X0:Y0-X1:Y1@FRAME,...: throw a ball at X0:Y0, 0.1 m/s per pixel");
+  bool isolated = false;
+  app.add_flag("--isolated", isolated, "the paper's isolated character: no collision shapes, no fitted floor (C toggles)");
+  app.add_flag("--contacts", o.show_contacts, "show contact points and normals (O)");
+  app.add_flag("--contacts-tab", o.contacts_tab, "open the panel on its contacts tab (floor, props, contact measures)");
+  app.add_option("--throw-speed", o.throw_speed_m_s, "the speed of B's balls and right clicks (m/s)")
+      ->check(CLI::Range(min_throw_speed_m_s, max_throw_speed_m_s));
+  app.add_option("--camera", o.camera, "YAW:PITCH:DISTANCE:HEIGHT (degrees, m; HEIGHT above the floor of the point looked at)");
   app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
   app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
   app.add_option("--data", o.data_dir, "the project's data folder (for the default motion)");
@@ -44,6 +54,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   tracker.error.method = pdtrack::parse_error_method(method);
   tracker.error.reference = pdtrack::parse_reference_frame(reference);
   tracker.gains = pdtrack::Gains::critically_damped(kp);
+  o.simulation.contact = !isolated;
   o.vsync = !no_vsync && o.frames == 0;  // a bounded run goes as fast as it can
   return std::nullopt;
 }

@@ -18,6 +18,7 @@ struct Options {
   SimulationSettings simulation;               // --method, --reference, --beta, --kp, --scale
   std::string keys;                            // scripted keys "2@50,3@100"
   std::string clicks;                          // scripted clicks "320:180@60"
+  std::string drags;                           // scripted right drags "320:180-420:180@60" (throws)
   int width = 1280, height = 720;
   std::filesystem::path data_dir;              // the project's data/ (default motion)
   std::filesystem::path capture_dir = ".";     // where F12 writes
@@ -26,6 +27,12 @@ struct Options {
   bool wall_clock = false;                     // with --frames: still the wall clock (measures real time)
   bool hide_panel = false;
   bool show_targets = false;
+  bool show_contacts = false;                  // contact points and normals (O)
+  bool contacts_tab = false;                   // the panel opens on its contacts tab
+  double throw_speed_m_s = 0;                  // B's and a right click's speed; 0: the default (throwing.hpp)
+  // The camera: yaw and pitch (degrees), distance (m), and the height above
+  // the floor of the point it looks at; empty: the defaults (camera.hpp).
+  std::string camera;
   bool hide_desired = false, hide_simulated = false;
   bool vsync = true;
 };

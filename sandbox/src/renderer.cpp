@@ -29,6 +29,9 @@ constexpr float desired_alpha = 0.72f;
 constexpr float desired_xray_alpha = 0.16f;
 constexpr float shadow_alpha = 0.38f;
 const glm::vec3 to_light_world = glm::normalize(glm::vec3(0.35f, 0.55f, 1.0f));
+constexpr glm::vec3 ball_linear(0.08f, 0.3f, 0.9f);
+constexpr glm::vec3 box_linear(0.45f, 0.28f, 0.1f);
+constexpr glm::vec3 capsule_linear(0.3f, 0.5f, 0.35f);
 
 unsigned compile(GLenum type, const char* source) {
   const GLuint s = glCreateShader(type);
@@ -44,17 +47,26 @@ unsigned compile(GLenum type, const char* source) {
   return s;
 }
 
-// Projects onto the ground z = 0 along the light (a planar shadow), lifted a
+// Projects onto the ground along the light (a planar shadow), lifted a
 // millimetre so that it wins the depth test against the ground.
-glm::mat4 ground_shadow_from_world() {
-  const glm::vec3 l = to_light_world;
-  glm::mat4 m(1.0f);
-  m[2] = glm::vec4(-l.x / l.z, -l.y / l.z, 0.0f, 0.0f);
-  m[3] = glm::vec4(0.0f, 0.0f, 0.001f, 1.0f);
-  return m;
+glm::mat4 ground_shadow_from_world(const FloorPlane& floor) {
+  return glm::mat4(planar_shadow(floor, glm::dvec3(to_light_world), 0.001));
+}
+
+glm::mat4 world_from_pose(const pdtrack::BodyPose& pose) {
+  return glm::mat4(glm::translate(glm::dmat4(1.0), pose.origin_world_m) * glm::mat4_cast(pose.world_from_body));
 }
 
 }  // namespace
+
+glm::vec3 contact_colour(pdtrack::ContactKind kind) {
+  switch (kind) {
+    case pdtrack::ContactKind::static_world: return {0.02f, 0.85f, 0.08f};  // green: the ground
+    case pdtrack::ContactKind::self: return {0.85f, 0.04f, 0.85f};          // magenta: body on body
+    case pdtrack::ContactKind::dynamic: return {0.0f, 0.7f, 1.0f};          // cyan: props
+  }
+  return {1.0f, 1.0f, 1.0f};
+}
 
 Renderer::Renderer() {
   const GLuint vs = compile(GL_VERTEX_SHADER, shaders::vertex), fs = compile(GL_FRAGMENT_SHADER, shaders::fragment);
@@ -83,6 +95,7 @@ Renderer::Renderer() {
   ground_ = upload(ground);
   cylinder_ = upload(unit_cylinder_mesh());
   sphere_ = upload(unit_sphere_mesh());
+  box_ = upload(unit_box_mesh());
 
   std::vector<MeshVertex> grid;
   for (const glm::vec3& p : ground_grid_lines(6.0f, 0.5f)) grid.push_back({p + glm::vec3(0, 0, 0.0005f), {0, 0, 1}});
@@ -109,6 +122,7 @@ Renderer::~Renderer() {
   release(ground_);
   release(cylinder_);
   release(sphere_);
+  release(box_);
   glDeleteBuffers(1, &grid_vbo_);
   glDeleteVertexArrays(1, &grid_vao_);
   release_targets();
@@ -246,6 +260,51 @@ void Renderer::draw_compensation(const SceneView& view) {
   }
 }
 
+void Renderer::draw_props(std::span<const PropDraw> props, const glm::mat4& pre, bool coloured) {
+  for (const PropDraw& p : props) {
+    const glm::mat4 world = pre * world_from_pose(p.pose);
+    switch (p.shape) {
+      case pdtrack::Prop::Shape::box:
+        if (coloured) set_colour(box_linear, 1.0f, true);
+        set_model(world * glm::scale(glm::mat4(1.0f), glm::vec3(p.half_extents_m)));
+        draw(box_);
+        break;
+      case pdtrack::Prop::Shape::sphere:
+        if (coloured) set_colour(ball_linear, 1.0f, true);
+        set_model(world * glm::scale(glm::mat4(1.0f), glm::vec3(float(p.radius_m))));
+        draw(sphere_);
+        break;
+      case pdtrack::Prop::Shape::capsule: {
+        // Two spheres on its z axis, length_m apart, and the cylinder between them.
+        if (coloured) set_colour(capsule_linear, 1.0f, true);
+        const float r = float(p.radius_m), half = float(p.length_m / 2);
+        for (float z : {-half, half}) {
+          set_model(world * glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, z)), glm::vec3(r)));
+          draw(sphere_);
+        }
+        set_model(world * glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -half)), glm::vec3(r, r, 2 * half)));
+        draw(cylinder_);
+        break;
+      }
+    }
+  }
+}
+
+void Renderer::draw_contacts(std::span<const pdtrack::ContactPoint> contacts) {
+  const float dot_radius_m = 0.012f, line_radius_m = 0.003f, line_length_m = 0.08f;
+  for (const pdtrack::ContactPoint& c : contacts) {
+    set_colour(contact_colour(c.kind), 1.0f, false);
+    const glm::vec3 p(c.point_world_m);
+    set_model(glm::scale(glm::translate(glm::mat4(1.0f), p), glm::vec3(dot_radius_m)));
+    draw(sphere_);
+    // The unit cylinder runs along z: the floor's frame of the normal turns z onto it.
+    const glm::mat4 z_to_normal(world_from_floor({c.normal_world, 0.0}));
+    set_model(glm::translate(glm::mat4(1.0f), p) * z_to_normal *
+              glm::scale(glm::mat4(1.0f), glm::vec3(line_radius_m, line_radius_m, line_length_m)));
+    draw(cylinder_);
+  }
+}
+
 void Renderer::render(const SceneView& view, int w, int h) {
   if (w <= 0 || h <= 0) return;
   ensure_targets(w, h);
@@ -270,14 +329,14 @@ void Renderer::render(const SceneView& view, int w, int h) {
   glUniform3fv(u_eye_, 1, glm::value_ptr(view.eye_world_m));
   glUniform3fv(u_light_, 1, glm::value_ptr(to_light_world));
 
-  set_model(glm::mat4(1.0f));
+  set_model(glm::mat4(world_from_floor(view.floor)));
   set_colour(ground_linear, 1.0f, false);
   draw(ground_);
   set_colour(grid_linear, 1.0f, false);
   glBindVertexArray(grid_vao_);
   glDrawArrays(GL_LINES, 0, grid_vertex_count_);
 
-  if (view.show_shadows && view.show_simulated) {
+  if (view.show_shadows && (view.show_simulated || !view.props.empty())) {
     // Each ground pixel darkened once (stencil), however many bodies cover it.
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_EQUAL, 0, 0xff);
@@ -287,7 +346,9 @@ void Renderer::render(const SceneView& view, int w, int h) {
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     set_colour(glm::vec3(0.0f), shadow_alpha, false);
-    draw_character(simulated_, view.simulated_poses, ground_shadow_from_world());
+    const glm::mat4 shadow = ground_shadow_from_world(view.floor);
+    if (view.show_simulated) draw_character(simulated_, view.simulated_poses, shadow);
+    draw_props(view.props, shadow, false);
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
     glEnable(GL_CULL_FACE);
@@ -304,6 +365,7 @@ void Renderer::render(const SceneView& view, int w, int h) {
       draw(simulated_.bodies[i]);
     }
   }
+  draw_props(view.props, glm::mat4(1.0f), true);
   draw_compensation(view);
 
   if (view.show_desired) {
@@ -332,6 +394,12 @@ void Renderer::render(const SceneView& view, int w, int h) {
     glDisable(GL_POLYGON_OFFSET_FILL);
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
+  }
+  if (!view.contacts.empty()) {
+    // Over everything: a sole's contacts lie under the foot, in the ground.
+    glDisable(GL_DEPTH_TEST);
+    draw_contacts(view.contacts);
+    glEnable(GL_DEPTH_TEST);
   }
   glBindVertexArray(0);
   glUseProgram(0);

@@ -1,7 +1,8 @@
 #pragma once
-// Draws the scene with OpenGL 3.3 core: ground, grid, planar shadows, the
-// simulated character (red), the desired one (a white ghost, as the paper's
-// Figure 4) and Linear Compensation's targets. Renders into its own
+// Draws the scene with OpenGL 3.3 core: ground (at the clip's fitted floor
+// in contact mode), grid, planar shadows, the simulated character (red), the
+// desired one (a white ghost, as the paper's Figure 4), props (balls, boxes,
+// capsules), Linear Compensation's targets and the contact points. Renders into its own
 // multisampled framebuffer, resolves it (the capture reads that, without
 // the UI) and copies it to the window, where the UI is drawn on top.
 #include <span>
@@ -9,13 +10,28 @@
 
 #include <glm/glm.hpp>
 
+#include "floor_geometry.hpp"
 #include "image_files.hpp"
 #include "meshes.hpp"
 #include "dynamics/kinematics.hpp"
+#include "pdtrack/contact.hpp"
 #include "pdtrack/model.hpp"
+#include "pdtrack/physics_world.hpp"
 #include "control/state_error.hpp"
 
 namespace sandbox {
+
+// A prop to draw: its shape and size (pdtrack::Prop's) at a pose.
+struct PropDraw {
+  pdtrack::Prop::Shape shape = pdtrack::Prop::Shape::box;
+  glm::dvec3 half_extents_m{0.1};
+  double radius_m = 0.1, length_m = 0.2;
+  pdtrack::BodyPose pose;
+};
+
+// The contact markers' colours by kind (linear RGB, drawn unlit): a test
+// counts them in a screenshot.
+glm::vec3 contact_colour(pdtrack::ContactKind kind);
 
 struct SceneView {
   glm::mat4 view_from_world{1.0f}, clip_from_view{1.0f};
@@ -26,6 +42,10 @@ struct SceneView {
   // Linear Compensation: z_i as points, 0theta'_i as axes at the desired origins.
   std::span<const pdtrack::CompensationTarget> compensation;
   int highlighted_body = -1;  // a body being pushed
+  FloorPlane floor;           // where the ground, the grid and the shadows go
+  std::span<const PropDraw> props;
+  // Drawn over the scene (no depth test): a dot at each point, a short line along its normal.
+  std::span<const pdtrack::ContactPoint> contacts;
 };
 
 class Renderer {
@@ -68,12 +88,14 @@ class Renderer {
   void draw(const GpuMesh& mesh);
   void draw_character(const CharacterMeshes& c, std::span<const pdtrack::BodyPose> poses, const glm::mat4& pre = glm::mat4(1.0f));
   void draw_compensation(const SceneView& view);
+  void draw_props(std::span<const PropDraw> props, const glm::mat4& pre, bool coloured);
+  void draw_contacts(std::span<const pdtrack::ContactPoint> contacts);
 
   unsigned program_ = 0;
   int u_clip_from_world_ = -1, u_world_from_model_ = -1, u_normal_ = -1, u_colour_ = -1, u_lit_ = -1,
       u_eye_ = -1, u_light_ = -1;
   CharacterMeshes simulated_, desired_;
-  GpuMesh ground_, cylinder_, sphere_;
+  GpuMesh ground_, cylinder_, sphere_, box_;
   unsigned grid_vao_ = 0, grid_vbo_ = 0;
   int grid_vertex_count_ = 0;
   // Offscreen targets: multisampled colour + depth/stencil, and their resolve.

@@ -1,9 +1,11 @@
 #pragma once
 // The sandbox's simulation: one pdtrack::PhysicsWorld (100 Hz fixed ticks)
 // and one pdtrack::Tracker on the current clip -- the same code a game runs --
-// plus what the sandbox adds from a pre-tick callback registered after the
+// plus what the sandbox adds from pre-tick callbacks registered after the
 // tracker's: the per-tick error measures, the previous poses for rendering
-// interpolation, and pushes.
+// interpolation, pushes, and in contact mode the contact measures
+// (tracker/contact_metrics.hpp) and the hits of props on the character.
+// Props (thrown balls, dropped boxes) live in the world, at most max_props.
 #include <memory>
 #include <optional>
 #include <span>
@@ -12,6 +14,7 @@
 #include "error_monitor.hpp"
 #include "pdtrack/physics_world.hpp"
 #include "pdtrack/tracker.hpp"
+#include "tracker/contact_metrics.hpp"
 
 namespace sandbox {
 
@@ -25,6 +28,37 @@ inline pdtrack::TrackerSettings looping_tracker_settings() {
 struct SimulationSettings {
   pdtrack::TrackerSettings tracker = looping_tracker_settings();  // live; kv = 2 sqrt(kp) (critically damped, as the paper)
   double scale = 1.0;  // the simulated model's kinematic dimensions (TrackedMotionOptions::scale)
+  // Contact mode (TrackedMotionOptions::contact.enabled): collision shapes,
+  // self-collision and the ground at the clip's fitted floor. On, as a game
+  // wants it; off is the paper's isolated character (no shapes; a ground at
+  // z = 0 then catches the props only).
+  bool contact = true;
+};
+
+// A prop the sandbox added, with its poses at the start and the end of the
+// last tick (for interpolated drawing, as the bodies').
+struct PropEntry {
+  pdtrack::PropId id;
+  pdtrack::Prop prop;  // as added: shape, size, mass
+  pdtrack::BodyPose start_of_tick, current;
+};
+
+// A body of the character began to touch a prop (a dynamic contact) at the
+// end of a tick.
+struct PropHit {
+  long long tick = 0;  // world ticks when it was seen
+  int body = -1;
+  double normal_impulse_ns = 0, depth_m = 0;
+};
+
+// Contact mode's measures since the last reset (ContactMonitor's totals,
+// merged over the clip's loops), and the residual root force and moment per
+// tick for the plots.
+struct ContactMeasures {
+  pdtrack::ContactTotals totals;
+  const History* root_force_percent = nullptr;  // |force| / (m g), % body weight
+  const History* root_moment_nm = nullptr;
+  double latest_root_force_percent = 0, latest_root_moment_nm = 0;
 };
 
 // Whether the physics keeps up with the wall clock, over the last second.
@@ -53,9 +87,13 @@ class Simulation {
   void set_reference(pdtrack::ReferenceFrame frame);
   void set_kp(double kp);
   void set_scale(double scale);
+  // Contact mode on or off: rebuilds the tracker at the same clip frame.
+  void set_contact(bool contact);
   const SimulationSettings& settings() const { return settings_; }
 
-  void restart();  // the clip's first frame, the error measures cleared
+  void restart();  // the clip's first frame, the measures cleared
+  // Clears the running error (and contact) measures.
+  void reset_measures();
 
   // The game loop's step: as many 100 Hz ticks as `elapsed_s` holds (world.advance).
   int advance(double elapsed_s);
@@ -71,7 +109,31 @@ class Simulation {
   static constexpr int max_ticks_per_frame = 25;
   bool pushing() const { return push_.has_value(); }
 
+  // Props. add_prop removes the oldest past max_props; all survive a rebuild
+  // of the tracker (scale, contact mode, clip).
+  static constexpr int max_props = 32;
+  void add_prop(const pdtrack::Prop& prop);
+  void clear_props();
+  // A box dropped from above the character's shoulders (`box_drop_height_m`
+  // above the head's origin), turned a little so that it tumbles.
+  void drop_box();
+  static constexpr double box_drop_height_m = 0.6;
+  std::span<const PropEntry> props() const { return props_; }
+  // Between the pose at the start and at the end of the last tick, as the bodies.
+  pdtrack::BodyPose prop_pose(const PropEntry& prop, double alpha) const;
+  // Hits since the last call (the application prints them).
+  std::vector<PropHit> take_hits();
+  pdtrack::Vec3 gravity_world() const { return gravity_world_m_s2_; }
+
+  // Contact mode: the last step's contact points (Tracker::contact_points),
+  // at most contact_capacity; empty in isolation.
+  std::span<const pdtrack::ContactPoint> contact_points() const { return {points_.data(), size_t(point_count_)}; }
+  static constexpr int contact_capacity = 256;
+  // nullopt in isolation.
+  std::optional<ContactMeasures> contact_measures() const;
+
   const pdtrack::Tracker& tracker() const { return *tracker_; }
+  const pdtrack::PhysicsWorld& world() const { return *world_; }
   double clip_time_s() const { return tracker_->time_s(); }
   // World poses at the rendering time: between the poses at the start and
   // at the end of the last tick, by `alpha` in [0, 1].
@@ -84,7 +146,11 @@ class Simulation {
  private:
   void build(int frame);
   void after_tracker_pre_tick(double step_s);
+  void after_step();  // at the next tick's start, before the tracker runs
   void refresh_poses();
+  void read_tick_end();  // poses, props and contacts after the last step
+  void read_contacts();
+  void restart_contact_monitor();
 
   struct Push {
     int body;
@@ -96,10 +162,25 @@ class Simulation {
   SimulationSettings settings_;
   std::unique_ptr<pdtrack::PhysicsWorld> world_;
   std::unique_ptr<pdtrack::Tracker> tracker_;
-  int callback_handle_ = 0;
+  pdtrack::Vec3 gravity_world_m_s2_ = pdtrack::standard_gravity_world();
+  int callback_handle_ = 0, after_step_handle_ = 0;
   std::vector<pdtrack::BodyPose> start_of_tick_poses_, current_poses_;
   std::optional<Push> push_;
   ErrorMonitor errors_;
+  std::vector<PropEntry> props_;  // oldest first (at most max_props: erasing the front is cheap)
+  std::vector<pdtrack::ContactPoint> points_ = std::vector<pdtrack::ContactPoint>(contact_capacity);
+  int point_count_ = 0;
+  // Contact measures: the monitor, the totals of the loops before its
+  // (re)start, the plots' histories. A tick is measured at the start of the
+  // next one (when the tracker has stepped since it was placed).
+  std::optional<pdtrack::ContactMonitor> contact_monitor_;
+  pdtrack::ContactTotals earlier_loops_;
+  History root_force_percent_{500}, root_moment_nm_{500};
+  double last_force_sum_ = 0, last_moment_sum_ = 0, last_tick_force_ = 0, last_tick_moment_nm_ = 0;
+  bool stepped_since_placed_ = false;
+  int last_tracked_frame_ = -1;
+  std::vector<char> touched_by_prop_;  // per body, at the last measured tick
+  std::vector<PropHit> hits_;
   // Real-time bookkeeping over one-second windows.
   double window_wall_s_ = 0, window_physics_s_ = 0;
   int window_ticks_ = 0, window_dropped_ = 0, window_calls_ = 0;

@@ -76,8 +76,10 @@ void UiPanel::draw_help(const ViewToggles& view, std::vector<Command>& commands)
     ImGui::EndTable();
   }
   ImGui::Separator();
-  ImGui::TextUnformatted("left drag: orbit   right/middle drag: pan   wheel: zoom");
+  ImGui::TextUnformatted("left drag: orbit   middle drag: pan   wheel: zoom");
   ImGui::TextUnformatted("left click on a body: push it (size in the panel)");
+  ImGui::TextUnformatted("right drag: throw a ball at the pressed point, 0.1 m/s per pixel");
+  ImGui::TextUnformatted("right click: throw at the panel's speed");
   ImGui::TextUnformatted("drop BVH / DeepMimic files on the window to add clips");
   ImGui::End();
 }
@@ -89,12 +91,83 @@ void toggle_box(const char* label, bool value, Action toggle, std::vector<Comman
   if (ImGui::Checkbox(label, &value)) commands.push_back({toggle});
 }
 
+void draw_throw_drag(const ThrowDrag& drag) {
+  if (!drag.active || drag.speed_m_s <= 0) return;
+  ImDrawList* d = ImGui::GetForegroundDrawList();
+  const ImVec2 from(float(drag.from_x_px), float(drag.from_y_px)), to(float(drag.to_x_px), float(drag.to_y_px));
+  const ImU32 colour = IM_COL32(80, 190, 255, 255);
+  d->AddLine(from, to, colour, 2.0f);
+  d->AddCircle(from, 7.0f, colour, 16, 2.0f);
+  char label[32];
+  std::snprintf(label, sizeof label, "%.1f m/s", drag.speed_m_s);
+  d->AddText(ImVec2(to.x + 10, to.y - 8), colour, label);
+}
+
 }  // namespace
+
+void UiPanel::draw_contact_section(const Simulation& sim, const ViewToggles& view, std::vector<Command>& commands) {
+  const pdtrack::Tracker& tracker = sim.tracker();
+  if (!tracker.contact_mode()) {
+    ImGui::TextWrapped("isolated (the paper's): no collision shapes; the ground at z = 0 catches props only");
+  } else {
+    const pdtrack::FloorFit floor = tracker.motion().floor();
+    ImGui::Text("floor: z = %.4f m, tilt %.2f deg, rms %.2f cm%s", floor.height_at_origin_m, floor.tilt_deg,
+                100 * floor.rms_m, floor.fitted ? "" : " (not fitted)");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", floor.describe().c_str());
+    int colliding = 0;
+    for (const pdtrack::PairVerdict& p : tracker.motion().self_collision_pairs()) colliding += p.collides();
+    ImGui::Text("self-collision: %d pairs of bodies may touch", colliding);
+  }
+  float speed = view.throw_speed_m_s;
+  if (ImGui::SliderFloat("ball (m/s)", &speed, float(min_throw_speed_m_s), float(max_throw_speed_m_s), "%.1f"))
+    commands.push_back({Action::set_throw_speed, speed});
+  if (ImGui::Button("throw (B)")) commands.push_back({Action::throw_ball});
+  ImGui::SameLine();
+  if (ImGui::Button("drop box (X)")) commands.push_back({Action::drop_box});
+  ImGui::SameLine();
+  if (ImGui::Button("clear (K)")) commands.push_back({Action::clear_props});
+  ImGui::SameLine();
+  ImGui::Text("%d / %d props", int(sim.props().size()), Simulation::max_props);
+
+  const std::optional<ContactMeasures> m = sim.contact_measures();
+  if (!m) return;
+  const pdtrack::ContactTotals& t = m->totals;
+  ImGui::TextDisabled("since the last reset (%lld ticks):", t.ticks);
+  if (ImGui::BeginTable("contact", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+    for (const char* h : {"", "mean", "max"}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    auto row = [](const char* name, const char* mean_format, double mean, const char* max_format, double max) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(name);
+      ImGui::TableNextColumn();
+      ImGui::Text(mean_format, mean);
+      ImGui::TableNextColumn();
+      if (max_format) ImGui::Text(max_format, max);
+    };
+    row("foot penetration", "%.2f mm", 1e3 * t.mean_penetration_m(), "%.2f mm", 1e3 * t.penetration_max_m);
+    row("foot skating", "%.3f m/s", t.mean_skating_m_s(), nullptr, 0);
+    row("  the clip's own", "%.3f m/s", t.mean_desired_skating_m_s(), nullptr, 0);
+    row("self contacts", "%.1f /s", t.self_points_per_s(), nullptr, 0);
+    row("root force", "%.2f %% mg", 100 * t.mean_root_force(), "%.2f %% mg", 100 * t.root_force_max);
+    row("root moment", "%.2f N m", t.mean_root_moment_nm(), "%.2f N m", t.root_moment_max_nm);
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("the residual root wrench per tick (last 5 s):");
+  char overlay[48];
+  m->root_force_percent->read(plot_buffer_);
+  std::snprintf(overlay, sizeof overlay, "%.2f %% body weight", m->latest_root_force_percent);
+  ImGui::PlotLines("root force", plot_buffer_.data(), int(plot_buffer_.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 30));
+  m->root_moment_nm->read(plot_buffer_);
+  std::snprintf(overlay, sizeof overlay, "%.2f N m", m->latest_root_moment_nm);
+  ImGui::PlotLines("root moment", plot_buffer_.data(), int(plot_buffer_.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 30));
+}
 
 PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const PanelContext& ctx) {
   PanelOutput out;
   std::vector<Command>& commands = out.commands;
   draw_help(view, commands);
+  draw_throw_drag(ctx.throw_drag);
   if (!view.panel) return out;
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   const ImGuiViewport* vp = ImGui::GetMainViewport();
@@ -161,6 +234,8 @@ PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const 
   toggle_box("model scale 1.1", sim.settings().scale != 1.0, Action::toggle_scale, commands);
   ImGui::SameLine();
   ImGui::Text("(now %.2f)", sim.settings().scale);
+  ImGui::SameLine();
+  toggle_box("contact mode (C)", sim.settings().contact, Action::toggle_contact, commands);
   float impulse = view.push_impulse_ns;
   if (ImGui::SliderFloat("push (N s)", &impulse, 0.0f, 200.0f, "%.0f")) commands.push_back({Action::set_push_impulse, impulse});
 
@@ -172,6 +247,8 @@ PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const 
   toggle_box("shadows", view.shadows, Action::toggle_shadows, commands);
   toggle_box("targets z, theta' (T)", view.targets, Action::toggle_targets, commands);
   ImGui::SameLine();
+  toggle_box("contacts (O)", view.contacts, Action::toggle_contact_points, commands);
+  ImGui::SameLine();
   toggle_box("follow", view.follow, Action::toggle_follow, commands);
   if (ImGui::Button(view.paused ? "run" : "pause")) commands.push_back({Action::toggle_pause});
   ImGui::SameLine();
@@ -182,7 +259,28 @@ PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const 
   if (ImGui::Button("save EXR")) commands.push_back({Action::save_exr});
   if (!ctx.last_capture.empty()) ImGui::TextDisabled("saved %s", ctx.last_capture.c_str());
 
-  section("tracking error (paper sec. 4.1): running mean / max");
+  // The measures in two tabs (the panel would outgrow a 720-pixel window).
+  if (!ImGui::BeginTabBar("measures")) {
+    ImGui::End();
+    return out;
+  }
+  if (ImGui::BeginTabItem("tracking error")) {
+    draw_error_tab(sim);
+    ImGui::EndTabItem();
+  }
+  if (ImGui::BeginTabItem("contacts", nullptr, select_contacts_tab_ ? ImGuiTabItemFlags_SetSelected : 0)) {
+    draw_contact_section(sim, view, commands);
+    ImGui::EndTabItem();
+  }
+  select_contacts_tab_ = false;
+  ImGui::EndTabBar();
+  ImGui::TextDisabled("H: help");
+  ImGui::End();
+  return out;
+}
+
+void UiPanel::draw_error_tab(const Simulation& sim) {
+  ImGui::TextDisabled("the paper's sec. 4.1: running mean / max");
   const ErrorMonitor& e = sim.errors();
   ImGui::Text("%lld ticks (reset by any change)", e.ticks());
   if (ImGui::BeginTable("stats", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
@@ -222,9 +320,6 @@ PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const 
     std::snprintf(overlay, sizeof overlay, "%.2f %s", plot_buffer_.empty() ? 0.0f : plot_buffer_.back(), p.unit);
     ImGui::PlotLines(p.label, plot_buffer_.data(), int(plot_buffer_.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 30));
   }
-  ImGui::TextDisabled("H: help");
-  ImGui::End();
-  return out;
 }
 
 }  // namespace sandbox

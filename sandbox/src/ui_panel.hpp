@@ -1,7 +1,7 @@
 #pragma once
 // The Dear ImGui panel (clip picker, method, beta, gains, reference frame,
-// scale, push size, live error plots, the paper's mean/max table) and the
-// help panel (H). The panel only reads: every change made in it comes back
+// scale, push size, live error plots, the paper's mean/max table, contact
+// mode: the floor, props, the contact measures) and the help panel (H). The panel only reads: every change made in it comes back
 // as a Command, which the application performs as it does a key's.
 #include <filesystem>
 #include <span>
@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "actions.hpp"
+#include "input.hpp"
 #include "simulation.hpp"
+#include "throwing.hpp"
 
 namespace sandbox {
 
@@ -19,7 +21,9 @@ struct ViewToggles {
   bool help = false, panel = true, targets = false;
   bool simulated = true, desired = true, shadows = true, follow = true;
   bool paused = false;
+  bool contacts = false;  // draw the contact points and normals
   float push_impulse_ns = 40.0f;
+  float throw_speed_m_s = float(default_throw_speed_m_s);
 };
 
 struct ClipEntry {
@@ -35,6 +39,7 @@ struct PanelContext {
   std::span<const double> kp_choices;
   double frames_per_s = 0;
   double fixed_step_s = 0;  // > 0: a fixed time per frame (bounded run), real time does not apply
+  ThrowDrag throw_drag;     // a right drag in progress: drawn over the scene
 };
 
 struct PanelOutput {
@@ -56,9 +61,14 @@ class UiPanel {
   void begin_frame();
   PanelOutput draw(const Simulation& simulation, const ViewToggles& view, const PanelContext& context);
   void end_frame();  // renders onto the window's framebuffer
+  // Opens the contacts tab at the next frame instead of the tracking error's.
+  void select_contacts_tab() { select_contacts_tab_ = true; }
 
  private:
   void draw_help(const ViewToggles& view, std::vector<Command>& commands);
+  void draw_error_tab(const Simulation& simulation);
+  void draw_contact_section(const Simulation& simulation, const ViewToggles& view, std::vector<Command>& commands);
+  bool select_contacts_tab_ = false;
   std::vector<float> plot_buffer_;
 };
 

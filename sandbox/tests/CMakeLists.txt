@@ -8,6 +8,11 @@ target_compile_options(test_sandbox_core PRIVATE -Wall -Wextra)
 target_link_libraries(test_sandbox_core PRIVATE pdtrack_sandbox_core GTest::gtest_main)
 add_test(NAME sandbox_core COMMAND test_sandbox_core)
 
+add_executable(test_sandbox_contacts test_sandbox_contacts.cpp)
+target_compile_options(test_sandbox_contacts PRIVATE -Wall -Wextra)
+target_link_libraries(test_sandbox_contacts PRIVATE pdtrack_sandbox_core GTest::gtest_main)
+add_test(NAME sandbox_contacts COMMAND test_sandbox_contacts)
+
 add_executable(pdtrack_sandbox_check check_capture.cpp)
 target_compile_options(pdtrack_sandbox_check PRIVATE -Wall -Wextra)
 target_link_libraries(pdtrack_sandbox_check PRIVATE pdtrack_sandbox_core)
@@ -23,7 +28,9 @@ set(_run bash ${CMAKE_CURRENT_SOURCE_DIR}/run_sandbox.sh $<TARGET_FILE:pdtrack_s
 set(_check $<TARGET_FILE:pdtrack_sandbox_check>)
 set(_window --width 640 --height 360)
 
-# 120 frames of each method at scale 1.1 (as the paper's Figure 4): both
+# 120 frames of each method at scale 1.1 (as the paper's Figure 4, in its
+# isolation: in contact mode the larger red character stands on its longer
+# legs, above the ghost, and hides most of it): both
 # characters show (red simulated, white desired: a larger character cannot
 # coincide with the desired one), and Linear Compensation's picture differs
 # from the others', as does the feed-forward compensation's from World's
@@ -32,7 +39,7 @@ set(_window --width 640 --height 360)
 # are not required to differ.)
 foreach(method local world lincomp ffcomp)
   add_test(NAME sandbox_screenshot_${method}
-    COMMAND ${_run} screenshot_${method} --frames 120 ${_window} --method ${method} --scale 1.1 --hide-panel
+    COMMAND ${_run} screenshot_${method} --frames 120 ${_window} --method ${method} --scale 1.1 --hide-panel --isolated
             --screenshot ${_work}/screenshot_${method}.png)
   add_test(NAME sandbox_screenshot_${method}_colours
     COMMAND ${_check} colours ${_work}/screenshot_${method}.png 1500 60)
@@ -43,12 +50,12 @@ endforeach()
 # next to none of that character's colour (the ground, grid, shadows and
 # highlights are neither red nor white).
 add_test(NAME sandbox_control_no_ghost_run
-  COMMAND ${_run} controls_no_ghost --frames 120 ${_window} --scale 1.1 --hide-panel --hide-desired
+  COMMAND ${_run} controls_no_ghost --frames 120 ${_window} --scale 1.1 --hide-panel --isolated --hide-desired
           --screenshot ${_work}/control_no_ghost.png)
 add_test(NAME sandbox_control_no_ghost
   COMMAND ${_check} colours-at-most ${_work}/control_no_ghost.png 100000 10)
 add_test(NAME sandbox_control_no_red_run
-  COMMAND ${_run} controls_no_red --frames 120 ${_window} --scale 1.1 --hide-panel --hide-simulated
+  COMMAND ${_run} controls_no_red --frames 120 ${_window} --scale 1.1 --hide-panel --isolated --hide-simulated
           --screenshot ${_work}/control_no_red.png)
 add_test(NAME sandbox_control_no_red
   COMMAND ${_check} colours-at-most ${_work}/control_no_red.png 10 100000)
@@ -75,10 +82,10 @@ add_test(NAME sandbox_key_switching
           --expect-status "${_check} status @LOG@ 40:world 60:ffcomp 80:lincomp 100:local")
 
 # The command line's settings reach the simulation (options.hpp embeds the
-# SimulationSettings): the status line of a no-op key shows each of them.
+# SimulationSettings): the status line of a no-op key (q is unbound) shows each of them.
 add_test(NAME sandbox_settings_from_options
-  COMMAND ${_run} settings --frames 3 ${_window} --hide-panel --method world --scale 1.1 --beta 0.3 --kp 400 --keys "c@1"
-          --expect-status "grep -q ^frame.1.key.c.method.world.clip_time.[0-9.]*.scale.1.10.beta.0.30.kp.400.paused.0 @LOG@")
+  COMMAND ${_run} settings --frames 3 ${_window} --hide-panel --method world --scale 1.1 --beta 0.3 --kp 400 --isolated --keys "q@1"
+          --expect-status "grep -q ^frame.1.key.q.method.world.clip_time.[0-9.]*.scale.1.10.beta.0.30.kp.400.paused.0.*contact.0 @LOG@")
 
 # A click on a body pushes it through the picker and the pre-tick callback:
 # the linear error rises (key 1 is a no-op that prints the status).
@@ -91,15 +98,89 @@ add_test(NAME sandbox_exr_capture
   COMMAND ${_run} exr --frames 40 ${_window} --keys "F12@30" --capture-dir ${_work}/exr
           --expect-exr "${_check} exr @EXR@ 640 360")
 
-# No GL error over 600 frames (debug output + glGetError each frame).
+# No GL error over 600 frames (debug output + glGetError each frame), with
+# props, contact points and contact mode switched off and on.
 add_test(NAME sandbox_no_gl_errors
-  COMMAND ${_run} gl --frames 600 ${_window} --check-gl --targets --method lincomp --keys "S@200,2@300,N@400,R@500,H@510,]@520,[@530,G@540,space@550,.@560,space@570,F12@580"
-          --clicks "320:180@450" --capture-dir ${_work}/gl_exr)
+  COMMAND ${_run} gl --frames 600 ${_window} --check-gl --targets --method lincomp
+          --keys "B@100,X@120,O@130,S@200,C@250,2@300,C@350,N@400,R@500,H@510,]@520,[@530,G@540,space@550,.@560,space@570,F12@580,K@590"
+          --clicks "320:180@450" --drags "320:180-420:180@150" --capture-dir ${_work}/gl_exr)
 
-set_tests_properties(sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors PROPERTIES TIMEOUT 180)
+# Contact mode (docs/sandbox.md): on by default, C switches it off and on at
+# the same clip time; the floor is the clip's fitted one in contact mode and
+# z = 0 in isolation.
+add_test(NAME sandbox_contact_toggle
+  COMMAND ${_run} contact_toggle --frames 42 ${_window} --hide-panel --keys "q@5,C@10,q@20,C@30,q@40"
+          --expect-status "${_check} fields @LOG@ 5:contact=1 5:floor_z!=0.0000 10:contact=0 10:floor_z=0.0000 20:contact=0 30:contact=1 40:contact=1 40:clip_time=0.40 40:penetration_mm!=0.000")
+# B throws a ball at the centre of the view (the character): it hits, with
+# no GL error; a right drag throws at the pressed point, 0.1 m/s a pixel.
+# The control: a drag at the sky hits nothing.
+set(_near_pelvis pelvis,abdomen,left_thigh,right_thigh,left_hand,right_hand,left_forearm,right_forearm,thorax)
+add_test(NAME sandbox_throw_key
+  COMMAND ${_run} throw_key --frames 60 ${_window} --check-gl --contacts --keys "B@20"
+          --expect-status "${_check} line @LOG@ frame 20 throw key speed_m_s 10.0 at"
+          --expect-status "${_check} hits @LOG@ 1 20 ${_near_pelvis}")
+add_test(NAME sandbox_throw_drag
+  COMMAND ${_run} throw_drag --frames 60 ${_window} --hide-panel --drags "320:200-470:200@20"
+          --expect-status "${_check} line @LOG@ frame 20 throw drag speed_m_s 15.0 at"
+          --expect-status "${_check} hits @LOG@ 1 20 ${_near_pelvis}")
+add_test(NAME sandbox_throw_miss
+  COMMAND ${_run} throw_miss --frames 60 ${_window} --hide-panel --drags "320:4-470:4@20"
+          --expect-status "${_check} line @LOG@ frame 20 throw drag speed_m_s 15.0 at nothing"
+          --expect-status "${_check} hits @LOG@ 0 0")
+# X drops a box above the shoulders: it lands on the upper body.
+add_test(NAME sandbox_box_drop
+  COMMAND ${_run} box_drop --frames 70 ${_window} --hide-panel --keys "X@20"
+          --expect-status "${_check} line @LOG@ frame 20 drop box props 1"
+          --expect-status "${_check} hits @LOG@ 1 20 head,thorax,left_clavicle,right_clavicle,left_upper_arm,right_upper_arm,left_forearm,right_forearm,left_hand,right_hand")
+# O draws the contact points: the ground's green markers under the feet
+# show; without O none. The ball shows, and its cyan contact as it hits
+# (frame 45: the status line "hit body").
+add_test(NAME sandbox_contact_points_run
+  COMMAND ${_run} contact_points --frames 46 ${_window} --hide-panel --contacts --keys "B@20" --screenshot ${_work}/contact_points.png)
+add_test(NAME sandbox_contact_points
+  COMMAND ${_check} count ${_work}/contact_points.png ground_contact 25)
+add_test(NAME sandbox_contact_points_ball
+  COMMAND ${_check} count ${_work}/contact_points.png ball 250)
+add_test(NAME sandbox_contact_points_ball_contact
+  COMMAND ${_check} count ${_work}/contact_points.png prop_contact 10)
+add_test(NAME sandbox_contact_points_control_run
+  COMMAND ${_run} contact_points_control --frames 46 ${_window} --hide-panel --screenshot ${_work}/contact_points_control.png)
+add_test(NAME sandbox_contact_points_control
+  COMMAND ${_check} count ${_work}/contact_points_control.png ground_contact 0 2)
+set_tests_properties(sandbox_contact_points_run PROPERTIES FIXTURES_SETUP contact_points TIMEOUT 120)
+set_tests_properties(sandbox_contact_points sandbox_contact_points_ball sandbox_contact_points_ball_contact PROPERTIES FIXTURES_REQUIRED contact_points)
+set_tests_properties(sandbox_contact_points_control_run PROPERTIES FIXTURES_SETUP contact_points_control TIMEOUT 120)
+set_tests_properties(sandbox_contact_points_control PROPERTIES FIXTURES_REQUIRED contact_points_control)
+# The ground is drawn (both characters hidden: the unlit ground fills the
+# lower part of the view); at x1.1 the feet stand on it in contact mode and
+# sink through it in isolation (a low camera at the feet, the red character only).
+add_test(NAME sandbox_ground_run
+  COMMAND ${_run} ground --frames 10 ${_window} --hide-panel --hide-simulated --hide-desired --screenshot ${_work}/ground.png)
+add_test(NAME sandbox_ground
+  COMMAND ${_check} count ${_work}/ground.png ground 60000)
+set_tests_properties(sandbox_ground_run PROPERTIES FIXTURES_SETUP ground TIMEOUT 120)
+set_tests_properties(sandbox_ground PROPERTIES FIXTURES_REQUIRED ground)
+foreach(mode contact isolated)
+  set(_flag "")
+  if(mode STREQUAL "isolated")
+    set(_flag --isolated)
+  endif()
+  add_test(NAME sandbox_feet_${mode}_run
+    COMMAND ${_run} feet_${mode} --frames 60 ${_window} --hide-panel --hide-desired --scale 1.1 --camera 106:4:1.2:0.15 ${_flag}
+            --screenshot ${_work}/feet_${mode}.png)
+  set_tests_properties(sandbox_feet_${mode}_run PROPERTIES FIXTURES_SETUP feet_${mode} TIMEOUT 120)
+endforeach()
+add_test(NAME sandbox_feet_on_the_ground
+  COMMAND ${_check} more ${_work}/feet_contact.png ${_work}/feet_isolated.png red 500 0.7)
+set_tests_properties(sandbox_feet_on_the_ground PROPERTIES FIXTURES_REQUIRED "feet_contact;feet_isolated")
+
+set_tests_properties(sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors
+  sandbox_contact_toggle sandbox_throw_key sandbox_throw_drag sandbox_throw_miss sandbox_box_drop PROPERTIES TIMEOUT 180)
 
 # One Xvfb at a time: concurrent `xvfb-run -a` can race for a display number.
 set_tests_properties(sandbox_screenshot_local sandbox_screenshot_world sandbox_screenshot_lincomp sandbox_screenshot_ffcomp
   sandbox_control_no_ghost_run sandbox_control_no_red_run
   sandbox_key_switching sandbox_settings_from_options sandbox_click_push sandbox_exr_capture sandbox_no_gl_errors
+  sandbox_contact_toggle sandbox_throw_key sandbox_throw_drag sandbox_throw_miss sandbox_box_drop
+  sandbox_contact_points_run sandbox_contact_points_control_run sandbox_ground_run sandbox_feet_contact_run sandbox_feet_isolated_run
   PROPERTIES RESOURCE_LOCK xvfb)

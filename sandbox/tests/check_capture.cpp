@@ -8,6 +8,14 @@
 //                                          reported and a clip time that was not reset
 //   pushed LOG BEFORE AFTER                a push between two status lines' frames
 //                                          raised the linear error
+//   count FILE.png CLASS MIN [MAX]         pixels of a colour class: red, white,
+//                                          ground, ground_contact, prop_contact, self_contact, ball
+//   more A.png B.png CLASS MIN_EXTRA [TOP] A has at least MIN_EXTRA more pixels of CLASS than B
+//                                          (in the rows below TOP x the height, if given)
+//   fields LOG FRAME:NAME=VALUE ...        status lines' fields (NAME!=VALUE: differs)
+//   hits LOG MIN MAX [BODY,...]            "hit body" lines (props hitting the character);
+//                                          the first tick's bodies among BODY,...
+//   line LOG WORD...                       some line of the log contains the words, one space apart
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +34,32 @@ bool is_red(const std::uint8_t* p) { return p[0] >= 120 && p[1] <= 0.45 * p[0] &
 bool is_white(const std::uint8_t* p) {
   const int lo = std::min({p[0], p[1], p[2]}), hi = std::max({p[0], p[1], p[2]});
   return lo >= 170 && hi - lo <= 40;
+}
+
+// Near a colour the renderer draws unlit (display sRGB), within `tolerance` per channel.
+bool near(const std::uint8_t* p, int r, int g, int b, int tolerance) {
+  return std::abs(p[0] - r) <= tolerance && std::abs(p[1] - g) <= tolerance && std::abs(p[2] - b) <= tolerance;
+}
+
+// The colour classes; the unlit ones are renderer.cpp's colours in display sRGB.
+bool in_class(const std::string& name, const std::uint8_t* p) {
+  if (name == "red") return is_red(p);
+  if (name == "white") return is_white(p);
+  if (name == "ground") return near(p, 62, 65, 71, 3);            // unlit, unshadowed ground
+  if (name == "ground_contact") return near(p, 43, 237, 81, 12);  // contact_colour(static_world)
+  if (name == "prop_contact") return near(p, 0, 217, 255, 12);    // contact_colour(dynamic)
+  if (name == "self_contact") return near(p, 237, 59, 237, 12);   // contact_colour(self)
+  if (name == "ball") return p[2] >= 120 && p[2] >= 1.4 * p[1] && p[2] >= 2.0 * p[0];  // lit blue
+  throw std::runtime_error("unknown colour class " + name);
+}
+
+long count_class(const char* file, const std::string& name, double top_fraction = 0.0) {
+  const sandbox::Rgba8Image img = sandbox::read_png(file);
+  long n = 0;
+  const size_t first = size_t(top_fraction * img.height) * size_t(img.width) * 4;
+  for (size_t k = first; k < img.rgba.size(); k += 4) n += in_class(name, &img.rgba[k]);
+  std::printf("%s: %dx%d %s %ld (rows from %.0f)\n", file, img.width, img.height, name.c_str(), n, top_fraction * img.height);
+  return n;
 }
 
 int fail(const std::string& why) {
@@ -117,6 +151,80 @@ int pushed(const char* log, long before, long after) {
   return b > a + 1.0 ? 0 : fail("the push did not move the character off the desired motion");
 }
 
+// All name/value pairs of the "frame F key ..." status lines, by frame.
+std::map<long, std::map<std::string, std::string>> read_fields(const char* log) {
+  std::ifstream in(log);
+  if (!in) throw std::runtime_error(std::string("cannot read ") + log);
+  std::map<long, std::map<std::string, std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream s(line);
+    std::string first, key;
+    long frame = 0;
+    if (!(s >> first >> frame >> key) || first != "frame" || key != "key") continue;
+    std::map<std::string, std::string> fields;
+    std::string key_name;
+    s >> key_name;
+    for (std::string name, value; s >> name >> value;) fields[name] = value;
+    lines[frame] = fields;
+  }
+  return lines;
+}
+
+int fields(const char* log, int argc, char** argv) {
+  const auto lines = read_fields(log);
+  for (int k = 0; k < argc; ++k) {
+    const std::string e = argv[k];
+    const auto colon = e.find(':'), eq = e.find('=');
+    if (colon == std::string::npos || eq == std::string::npos) return fail("'" + e + "' is not FRAME:NAME=VALUE");
+    const bool differs = eq > 0 && e[eq - 1] == '!';
+    const long frame = std::stol(e.substr(0, colon));
+    const std::string name = e.substr(colon + 1, (differs ? eq - 1 : eq) - colon - 1), value = e.substr(eq + 1);
+    const auto it = lines.find(frame);
+    if (it == lines.end()) return fail("no status line for frame " + std::to_string(frame));
+    const auto f = it->second.find(name);
+    if (f == it->second.end()) return fail("frame " + std::to_string(frame) + ": no field " + name);
+    std::printf("frame %ld: %s %s (%s %s)\n", frame, name.c_str(), f->second.c_str(), differs ? "!=" : "=", value.c_str());
+    if ((f->second == value) == differs)
+      return fail("frame " + std::to_string(frame) + ": " + name + " is " + f->second + (differs ? ", not other than " : ", not ") + value);
+  }
+  return 0;
+}
+
+int hits(const char* log, long min_hits, long max_hits, const std::string& bodies) {
+  std::ifstream in(log);
+  if (!in) return fail(std::string("cannot read ") + log);
+  long n = 0;
+  std::string first_tick;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream s(line);
+    std::string w0, w2, w3, body, by, prop, imp, imp_v, depth, depth_v, tick, tick_v;
+    long frame = 0;
+    if (!(s >> w0 >> frame >> w2 >> w3 >> body >> by >> prop >> imp >> imp_v >> depth >> depth_v >> tick >> tick_v) ||
+        w0 != "frame" || w2 != "hit" || w3 != "body")
+      continue;
+    ++n;
+    std::printf("hit %s at tick %s\n", body.c_str(), tick_v.c_str());
+    if (first_tick.empty()) first_tick = tick_v;
+    if (!bodies.empty() && tick_v == first_tick && ("," + bodies + ",").find("," + body + ",") == std::string::npos)
+      return fail("the first hit is on " + body + ", not on one of " + bodies);
+  }
+  std::printf("%ld hits\n", n);
+  if (n < min_hits) return fail("too few hits of props on the character");
+  if (n > max_hits) return fail("too many hits of props on the character");
+  return 0;
+}
+
+int line(const char* log, const std::string& text) {
+  std::ifstream in(log);
+  if (!in) return fail(std::string("cannot read ") + log);
+  for (std::string l; std::getline(in, l);)
+    if (l.find(text) != std::string::npos) {
+      std::printf("%s\n", l.c_str());
+      return 0;
+    }
+  return fail("no line contains '" + text + "'");
+}
+
 int status(const char* log, int argc, char** argv) {
   std::map<long, std::pair<std::string, double>> lines;  // frame -> method, clip time
   for (const auto& [frame, l] : read_status(log)) lines[frame] = {l.method, l.clip_time};
@@ -150,6 +258,25 @@ int main(int argc, char** argv) {
     if (cmd == "exr" && argc == 5) return exr(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
     if (cmd == "status" && argc >= 4) return status(argv[2], argc - 3, argv + 3);
     if (cmd == "pushed" && argc == 5) return pushed(argv[2], std::atol(argv[3]), std::atol(argv[4]));
+    if (cmd == "count" && (argc == 5 || argc == 6)) {
+      const long n = count_class(argv[2], argv[3]);
+      if (n < std::atol(argv[4])) return fail(std::string("too few ") + argv[3] + " pixels");
+      if (argc == 6 && n > std::atol(argv[5])) return fail(std::string("too many ") + argv[3] + " pixels");
+      return 0;
+    }
+    if (cmd == "more" && (argc == 6 || argc == 7)) {
+      const double top = argc == 7 ? std::atof(argv[6]) : 0.0;
+      const long a = count_class(argv[2], argv[4], top), b = count_class(argv[3], argv[4], top);
+      return a >= b + std::atol(argv[5]) ? 0 : fail(std::string("not enough more ") + argv[4] + " pixels in the first");
+    }
+    if (cmd == "fields" && argc >= 4) return fields(argv[2], argc - 3, argv + 3);
+    if (cmd == "hits" && (argc == 5 || argc == 6))
+      return hits(argv[2], std::atol(argv[3]), std::atol(argv[4]), argc == 6 ? argv[5] : "");
+    if (cmd == "line" && argc >= 4) {
+      std::string text = argv[3];
+      for (int k = 4; k < argc; ++k) text += std::string(" ") + argv[k];
+      return line(argv[2], text);
+    }
   } catch (const std::exception& e) {
     return fail(e.what());
   }

@@ -2,16 +2,16 @@
 # Runs pdtrack-sandbox in a real window under Xvfb (Mesa's software GL) and
 # then the given checks on what it wrote. Fails if the run or a check fails.
 #   run_sandbox.sh SANDBOX WORK_DIR NAME [SANDBOX ARGS...]
-#       [--expect-status "CHECK ... @LOG@ ..."]   @LOG@: the run's stdout
+#       [--expect-status "CHECK ... @LOG@ ..."]   @LOG@: the run's stdout (repeatable)
 #       [--expect-exr "CHECK ... @EXR@ ..."]      @EXR@: the file F12 wrote
 set -euo pipefail
 sandbox=$1 work=$2 name=$3
 shift 3
 mkdir -p "$work"
-args=() expect_status="" expect_exr="" capture_dir="" screenshot=""
+args=() expect_status=() expect_exr="" capture_dir="" screenshot=""
 while [ $# -gt 0 ]; do
   case "$1" in
-    --expect-status) expect_status=$2; shift 2 ;;
+    --expect-status) expect_status+=("$2"); shift 2 ;;
     --expect-exr) expect_exr=$2; shift 2 ;;
     *)
       [ "$1" = --capture-dir ] && capture_dir=$2
@@ -32,9 +32,9 @@ if [ $status -ne 0 ]; then
   echo "FAIL: pdtrack-sandbox exited with $status" >&2
   exit 1
 fi
-if [ -n "$expect_status" ]; then
-  ${expect_status//@LOG@/$log}
-fi
+for check in ${expect_status[@]+"${expect_status[@]}"}; do
+  ${check//@LOG@/$log}
+done
 if [ -n "$expect_exr" ]; then
   exr=$(sed -n 's/^capture \([^ ]*\) .*/\1/p' "$log" | head -n 1)
   if [ -z "$exr" ]; then
