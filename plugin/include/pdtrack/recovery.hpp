@@ -54,7 +54,7 @@ enum class RecoveryState {
   tracking,    // following the clip (the root per RootStrength)
   unpinned,    // knocked: no root strength, weak muscles, falling or staggering
   recovering,  // at rest: getting up (a get-up clip) or lifted, strength ramping back
-  dead,        // limp: damping only, joint limits; stays until revived
+  dead,        // limp: damping only, joint limits (contact mode); stays until revived
 };
 const char* to_string(RecoveryState state);
 
@@ -99,6 +99,12 @@ struct RecoverySettings {
   // Dead: each joint gets only a damping torque that decays its angular
   // velocity at this rate under its own inertia (control/strength.hpp).
   double dead_damping_per_s = 5.0;
+  // Joint limits (contact mode; docs/recovery.md, "Joint limits"): each
+  // spherical joint held inside a swing cone and a twist range from human
+  // ranges of motion by rows of Bullet's constraint solver, while the
+  // character is unpinned, recovering or dead. Never while tracking: the
+  // tracked clip is followed exactly as without them.
+  bool joint_limits = true;
 };
 
 // One state change, as the callback and TrackerStatus see it.

@@ -32,6 +32,7 @@ struct Measurement;         // control/measurement.hpp (internal)
 struct CompensationTarget;  // control/state_error.hpp (internal)
 class DesiredMotion;        // tracker/desired_motion.hpp (internal)
 class CharacterColliders;   // physics/character_colliders.hpp (internal)
+class CharacterJointLimits; // physics/character_joint_limits.hpp (internal)
 class Recovery;             // tracker/recovery.hpp (internal)
 
 // The generalised force the fully actuated root applies (the paper's sec.
@@ -68,6 +69,11 @@ struct TrackerStatus {
   // before the root's strength (root_wrench() is what was applied).
   double requested_root_force_n = 0.0, requested_root_moment_nm = 0.0;
   long long root_limited_ticks = 0;  // ticks where a limited root held its wrench to its budget
+  // Joint limits (contact mode, RecoverySettings::joint_limits): whether
+  // they were in the solver for the last step, and the largest angular
+  // impulse one of their rows applied in it (N m s).
+  bool joint_limits_on = false;
+  double joint_limit_impulse_nms = 0.0;
 };
 
 class Tracker {
@@ -190,6 +196,7 @@ class Tracker {
   std::shared_ptr<const TrackedMotion> motion_;
   std::unique_ptr<BulletCharacter> character_;
   std::unique_ptr<CharacterColliders> colliders_;  // contact mode only
+  std::unique_ptr<CharacterJointLimits> joint_limits_;  // contact mode only: solver rows, on when not tracking
   std::unique_ptr<Scratch> scratch_;  // the controller's workspaces and buffers (no allocation per tick)
   std::unique_ptr<Recovery> recovery_;  // root and muscle strength, the states
   // The desired motion followed (theta or theta*), and the last theta* made

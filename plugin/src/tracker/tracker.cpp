@@ -17,6 +17,7 @@
 #include "math/rotation.hpp"
 #include "dynamics/torque_limit.hpp"
 #include "physics/character_colliders.hpp"
+#include "physics/character_joint_limits.hpp"
 #include "physics/contact_points.hpp"
 #include "tracker/contact_plan.hpp"
 #include "physics/ground_clearance.hpp"
@@ -31,6 +32,13 @@ namespace pdtrack {
 namespace {
 
 using Limits = TrackerGuardLimits;
+
+// The largest angular impulse one joint-limit row may apply in a step
+// (N m s): 50 N m s is 5000 N m over a 10 ms tick, ten times the largest
+// torque a human joint's muscles make (the hip's, a few hundred N m), so
+// that a limit holds the whole body's weight and a fall's impact on one
+// joint; the rows only ever push out of a violation (docs/recovery.md).
+constexpr double joint_limit_max_impulse_nms = 50.0;
 using guard::check_state;
 using guard::check_world;
 using guard::describe;
@@ -123,6 +131,9 @@ Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s
   if (const ContactModel* contact = motion_->contact_model())
     colliders_ = std::make_unique<CharacterColliders>(*character_, world_, contact->geometry, contact->self_collision,
                                                       motion_->options().contact);
+  if (colliders_)  // Bullet solves a multibody constraint in its colliders' island: contact mode only
+    joint_limits_ = std::make_unique<CharacterJointLimits>(*character_, world_, human_joint_limits(),
+                                                           joint_limit_max_impulse_nms);
   restart(0);
   // Two callbacks: the forces are reset to gravity before any callback adds
   // to them (pre_tick_hub.hpp), then the torques are applied.
@@ -133,7 +144,8 @@ Tracker::Tracker(btMultiBodyDynamicsWorld& world, PreTickHub& hub, double tick_s
 Tracker::~Tracker() {
   hub_.remove(clear_handle_);
   hub_.remove(hub_handle_);
-  colliders_.reset();  // out of the world before the multibody
+  joint_limits_.reset();  // out of the world before the multibody
+  colliders_.reset();     // out of the world before the multibody
   character_->remove_from(world_);
 }
 
@@ -421,6 +433,11 @@ void Tracker::pre_tick(double step_s) {
     // The recovery runs on the tracker's own clock: the clip's frame stops while it is down.
     Recovery::TickInput in{static_cast<double>(status_.ticks) * step_s, &desired, &w.measured, &settings_, &world_, colliders_.get()};
     desired = recovery_->target(in, status_);
+  }
+  if (joint_limits_) {
+    status_.joint_limit_impulse_nms = joint_limits_->last_max_impulse_nms();  // of the step just taken
+    joint_limits_->set_enabled(settings_.recovery.joint_limits && recovery_->state() != RecoveryState::tracking);
+    status_.joint_limits_on = joint_limits_->enabled();
   }
   w.followed = desired;
 
