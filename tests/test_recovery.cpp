@@ -236,6 +236,11 @@ struct Timeline {
   // When recovering begins: the desired root (as followed) against the simulated one.
   double anchor_distance_m = -1.0, anchor_heading_rad = -1.0, anchor_tilt_rad = -1.0;
   bool lay_face_down = false;
+  // The chest's facing when recovering begins, from the poses alone: the
+  // world's z of the direction the character faced at rest (+Y) carried by
+  // the thorax (its frame is the world's at rest), and the sternum's height
+  // above the thoracic spine's (the thorax's origin): < 0 when the chest faces the ground.
+  double chest_facing_z = 0.0;
   int first_tick(RecoveryState s, int from = 0) const {
     for (size_t k = static_cast<size_t>(from); k < states.size(); ++k)
       if (states[k] == s) return static_cast<int>(k);
@@ -310,6 +315,8 @@ Timeline run(const Scenario& sc) {
       out.anchor_tilt_rad = std::acos(std::clamp(
           glm::dot(rotated_unit_z(desired[0].world_from_body), rotated_unit_z(poses[0].world_from_body)), -1.0, 1.0));
       out.lay_face_down = lies_face_down(poses[thorax]);
+      const Quat thorax_from_rest = poses[thorax].world_from_body;  // the rest frame is the world's (docs/conventions.md)
+      out.chest_facing_z = (thorax_from_rest * Vec3(0.0, 1.0, 0.0)).z;
     }
     if (verbose() && k % 50 == 0) {
       tracker.read_poses(poses);
@@ -453,6 +460,32 @@ TEST(Recovery, DeadNeverRecoversUntilRevived) {
     EXPECT_EQ(t.states.back(), RecoveryState::tracking);
     EXPECT_EQ(clips ? t.status.getups : t.status.lifts, 1);
     EXPECT_LT(t.final_tilt_rad, 0.2);
+    EXPECT_EQ(t.status.divergence_events, 0);
+  }
+}
+
+// Killed and pushed over at the thorax: from behind it falls on its face,
+// from the front on its back; revived, it gets up through the clip that
+// matches (face down: humanoid3d_getup_facedown). The way it lies is
+// checked from the poses (the chest towards the ground or the sky), not
+// from the library's lies_face_down.
+TEST(Recovery, AFaceDownCharacterGetsUpThroughTheFaceDownClipAndFaceUpThroughTheFaceUpOne) {
+  REQUIRE_GETUP_CLIPS();
+  for (const bool from_behind : {true, false}) {
+    Scenario sc;  // the full root: dead needs no weak one
+    sc.kill_at_push = true;
+    sc.impulse_ns = 150.0;
+    sc.direction = Vec3(0.0, from_behind ? 1.0 : -1.0, 0.0);  // it faces +Y
+    sc.getup_clips = true;
+    sc.revive_at_s = 3.0;
+    sc.duration_s = 3.2;
+    const Timeline t = run(sc);
+    ASSERT_GE(t.changes.size(), 2u);
+    ASSERT_EQ(t.changes[1].to, RecoveryState::recovering);
+    if (from_behind) EXPECT_LT(t.chest_facing_z, -0.8) << "not lying on its face";
+    else EXPECT_GT(t.chest_facing_z, 0.8) << "not lying on its back";
+    const char* expected = from_behind ? "face down: humanoid3d_getup_facedown" : "face up: humanoid3d_getup_faceup";
+    EXPECT_NE(t.changes[1].reason.find(expected), std::string::npos) << t.changes[1].reason;
     EXPECT_EQ(t.status.divergence_events, 0);
   }
 }

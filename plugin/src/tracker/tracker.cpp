@@ -32,6 +32,10 @@ namespace pdtrack {
 namespace {
 
 using Limits = TrackerGuardLimits;
+using guard::check_state;
+using guard::check_world;
+using guard::describe;
+using guard::first_bad_value;
 
 // The largest angular impulse one joint-limit row may apply in a step
 // (N m s): 50 N m s is 5000 N m over a 10 ms tick, ten times the largest
@@ -39,10 +43,6 @@ using Limits = TrackerGuardLimits;
 // that a limit holds the whole body's weight and a fall's impact on one
 // joint; the rows only ever push out of a violation (docs/recovery.md).
 constexpr double joint_limit_max_impulse_nms = 50.0;
-using guard::check_state;
-using guard::check_world;
-using guard::describe;
-using guard::first_bad_value;
 
 // The log is rate-limited: the first few events, then at most one line a second of simulated time.
 constexpr int log_every_event_first = 20;
