@@ -22,7 +22,8 @@ constexpr double deg = std::numbers::pi / 180.0;
 //  [our] not from a published table: our estimate, said so in the docs
 //        (sternoclavicular motion, the sideways play of the knee and elbow,
 //        the knee's and elbow's 5 degrees past straight, the wrist's twist,
-//        the knee's axial rotation, the foot's toe-in/out at the ankle).
+//        the shoulder's adduction, the knee's axial rotation, the foot's
+//        toe-in/out at the ankle).
 // The thoracolumbar ranges of [VA] are split equally between our two trunk
 // joints (pelvis-abdomen, abdomen-thorax) [our split].
 //
