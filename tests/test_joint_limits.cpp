@@ -241,13 +241,13 @@ LimpRun run_limp(const Limp& sc) {
 }
 
 // Measured (docs/recovery.md, "Joint limits"), pushed from the front, from
-// behind and from the side: lying (from 2 s on) the worst joint is 0.049,
-// 0.20 and 0.15 rad outside its limit; during the fall's impacts distal
-// joints (hands, forearms) are driven out for a few ticks (23, 138 and 119
-// ticks with some joint more than 0.1 rad out, of 500; the worst 0.30,
-// 0.51, 1.84 rad, a hand); the knees at most 0.0103 rad past their 5
-// degrees of hyperextension. Without the limits: lying 1.8 to 2.8 rad
-// out, 462 to 467 ticks beyond 0.1 rad, knees folded back up to 1.84 rad.
+// behind and from the side (PDTRACK_RECOVERY_VERBOSE=1): lying (from 2 s
+// on) the worst joint is 0.015, 0.039 and 0.046 rad outside its limit;
+// during the fall's impacts distal joints (hands, feet) are driven out for
+// a few ticks (10, 70 and 29 ticks with some joint more than 0.1 rad out,
+// of 500; the worst 0.20, 0.38, 0.31 rad); the knees at most 0.036 rad
+// past their 5 degrees of hyperextension. Without the limits: lying 1.50
+// rad out, 461 ticks beyond 0.1 rad, knees folded back 1.24 rad.
 TEST(JointLimits, HoldWhileLimpOnTheGround) {
   for (const Vec3 direction : {Vec3(0.0, -1.0, 0.0), Vec3(0.0, 1.0, 0.0), Vec3(1.0, 0.3, 0.0)}) {
     Limp sc;
@@ -257,9 +257,10 @@ TEST(JointLimits, HoldWhileLimpOnTheGround) {
     EXPECT_EQ(with.status.divergence_events, 0) << with.status.last_event;
     EXPECT_GT(with.ticks_with_limits_on, 460);
     EXPECT_EQ(with.max_constraints_in_world, 17);
-    EXPECT_LT(with.worst_lying_rad, 0.4) << human_body_name(with.worst_body);
-    EXPECT_LT(with.ticks_over_0_1_rad, 280);
-    EXPECT_LT(with.worst_knee_hyperextension_rad, 5 * deg + 0.02);  // never folds backwards
+    // Without the rows' warm start (character_joint_limits.cpp): 0.40 (an elbow) and 1.02 rad (an ankle).
+    EXPECT_LT(with.worst_lying_rad, 0.06) << human_body_name(with.worst_body);
+    EXPECT_LT(with.ticks_over_0_1_rad, 90);
+    EXPECT_LT(with.worst_knee_hyperextension_rad, 5 * deg + 0.045);  // never folds backwards (without: 1.24 rad)
     EXPECT_GT(with.max_impulse_nms, 0.0);
     EXPECT_LT(with.max_impulse_nms, 50.0);  // the cap (tracker.cpp) is never what holds it
   }

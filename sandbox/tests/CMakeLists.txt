@@ -231,7 +231,9 @@ set_tests_properties(sandbox_recovery_throw_full sandbox_recovery_throw_full_red
   PROPERTIES FIXTURES_REQUIRED recovery_throw_full)
 # D kills (dead at the next tick, grey, and stays dead); V revives
 # (recovering, green) and the character is back to tracking (red) within
-# a second.
+# two seconds: revived 0.5 s after the kill it has folded down (pelvis
+# about 0.2 m over its feet, below half the clip's), so it is lifted back
+# over the 1.5 s lift, not blended up as if on its feet.
 add_test(NAME sandbox_recovery_dead_run
   COMMAND ${_run} recovery_dead --frames 61 ${_window} --hide-panel --hide-desired --keys "q@10,D@10,q@11,q@60"
           --screenshot ${_work}/recovery_dead.png
@@ -245,9 +247,9 @@ add_test(NAME sandbox_recovery_revive_run
 add_test(NAME sandbox_recovery_revive_green COMMAND ${_check} count ${_work}/recovery_revive.png recovering 2000)
 add_test(NAME sandbox_recovery_revive_no_red COMMAND ${_check} count ${_work}/recovery_revive.png red 0 50)
 add_test(NAME sandbox_recovery_back_run
-  COMMAND ${_run} recovery_back --frames 140 ${_window} --hide-panel --hide-desired --keys "D@10,q@55,V@60,q@139"
+  COMMAND ${_run} recovery_back --frames 240 ${_window} --hide-panel --hide-desired --keys "D@10,q@55,V@60,q@200,q@239"
           --screenshot ${_work}/recovery_back.png
-          --expect-status "${_check} fields @LOG@ 55:state=dead 139:state=tracking"
+          --expect-status "${_check} fields @LOG@ 55:state=dead 200:state=recovering 239:state=tracking"
           --expect-status "${_check} line @LOG@ state recovering -> tracking")
 add_test(NAME sandbox_recovery_back_red COMMAND ${_check} count ${_work}/recovery_back.png red 4000)
 add_test(NAME sandbox_recovery_back_no_tint COMMAND ${_check} count ${_work}/recovery_back.png recovering 0 50)

@@ -102,10 +102,8 @@ TEST(SandboxRecovery, KillThenReviveReturnsToTracking) {
   for (int k = 0; k < 10; ++k) sim.single_tick();
   sim.kill();
   EXPECT_EQ(ticks_until(sim, RecoveryState::dead, 1), 1);  // taken at the next tick
-  // Dead for 3 s: with the joint limits (docs/recovery.md) the limp
-  // character is not yet lying after 1 s (measured: revived then, "on its
-  // feet", its trunk tilted under 1 rad, it blends back in 0.5 s instead of
-  // being lifted); after 3 s it lies.
+  // Dead for 3 s: it lies (with the joint limits it may fold down to its
+  // knees first, trunk upright: down all the same, recovery.cpp).
   EXPECT_EQ(ticks_until(sim, RecoveryState::tracking, 300), -1);  // never recovers by itself
   EXPECT_EQ(sim.state(), RecoveryState::dead);
   sim.revive();

@@ -51,6 +51,11 @@ class CharacterJointLimits {
   // as without them). Cheap when nothing changes.
   void set_enabled(bool enabled);
   bool enabled() const { return enabled_; }
+  // Before each step, after the character's torques: last step's limit
+  // impulses applied again as joint torques (the rows' warm start,
+  // character_joint_limits.cpp); `placed`: the character was teleported
+  // this tick, start the rows from zero.
+  void apply_warm_start(double step_s, bool placed);
   // The largest impulse magnitude any row applied in the last step (N m s), and the rows made.
   double last_max_impulse_nms() const;
   int last_row_count() const;

@@ -115,6 +115,12 @@ double trunk_tilt_rad(const BodyPose& thorax) {
   return std::acos(std::clamp(spine.z, -1.0, 1.0));
 }
 
+double pelvis_over_feet_m(std::span<const BodyPose> poses) {
+  const double lower_foot_z = std::min(poses[static_cast<size_t>(HumanBody::left_foot)].origin_world_m.z,
+                                       poses[static_cast<size_t>(HumanBody::right_foot)].origin_world_m.z);
+  return poses[static_cast<size_t>(HumanBody::pelvis)].origin_world_m.z - lower_foot_z;
+}
+
 int best_matching_frame(const Trajectory& clip, const State& lying, double search_fraction) {
   const int end = std::max(1, static_cast<int>(std::lround(search_fraction * clip.frame_count())));
   const Vec3 up = rotated_unit_z(lying.rotation[0]);

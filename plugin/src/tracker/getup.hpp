@@ -76,6 +76,8 @@ GetUpClip make_getup_clip(const Model& trajectory_model, const RetargetedMotion&
 bool lies_face_down(const BodyPose& thorax);
 // The thorax's spine axis against the world's up, rad.
 double trunk_tilt_rad(const BodyPose& thorax);
+// The pelvis's height over the lower foot (m, along the world's z).
+double pelvis_over_feet_m(std::span<const BodyPose> poses);
 
 // The frame of `clip` (among the first `search_fraction` of it) nearest to
 // the pose `lying`: among the frames whose root's up axis is within 0.5 rad

@@ -141,7 +141,11 @@ void Recovery::start_recovering(const TickInput& in, std::string& reason) {
   const RecoverySettings& s = in.settings->recovery;
   const Measurement& m = *in.measured;
   const BodyPose& thorax = m.poses[static_cast<size_t>(HumanBody::thorax)];
-  const bool lying = trunk_tilt_rad(thorax) > s.lying_tilt_rad;
+  // Down: the trunk tilted, or the body folded at the hips and knees with
+  // its trunk upright (a limp body held by its joint limits can kneel or
+  // sit: not on its feet, and not to be blended up in blend_s).
+  const bool lying = trunk_tilt_rad(thorax) > s.lying_tilt_rad ||
+                     pelvis_over_feet_m(m.poses) < 0.5 * pelvis_over_feet_m(in.main->poses);
   const bool face_down = lies_face_down(thorax);
   getup_ = nullptr;
   blending_ = false;

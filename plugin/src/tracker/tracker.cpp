@@ -465,12 +465,14 @@ void Tracker::pre_tick(double step_s) {
     std::fill(w.tau.begin(), w.tau.end(), 0.0);
     place(*desired.state);
     has_previous_ = false;
+    if (joint_limits_) joint_limits_->apply_warm_start(step_s, /*placed=*/true);
     ++status_.resets;
     report(bad, "character reset to the desired pose");
   } else {
     const double weight_n = simulated_model().total_mass_kg() * glm::length(simulated_model().gravity_world());
     recovery_->shape_torques(settings_, w.measured, weight_n, w.tau, status_);
     character_->add_generalized_forces(w.tau);
+    if (joint_limits_) joint_limits_->apply_warm_start(step_s, /*placed=*/false);
     has_previous_ = true;
   }
   if ((frame_ < last || settings_.loop) && recovery_->clip_runs()) ++frame_;
