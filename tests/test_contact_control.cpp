@@ -2,7 +2,9 @@
 // distribution's NNLS and friction cones (docs/contacts.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "control/contact_distribution.hpp"
@@ -14,6 +16,7 @@
 #include "pdtrack/human.hpp"
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
+#include "tracker/contact_model.hpp"
 #include "test_support.hpp"
 
 namespace pdtrack {
@@ -220,12 +223,11 @@ TEST(ContactAware, TheGroundCarriesAStandingCharacterNotTheRoot) {
   const double aware = standing_residual(true, &planned), unaware = standing_residual(false);
   std::printf("standing: residual root force %.2f%% of body weight contact-aware, %.1f%% unaware\n", 100 * aware,
               100 * unaware);
-  // Measured 2.01%: the ground carries all but 16 N. The still pose has two
-  // steady states here, and this clip settles in the worse one: the right
-  // foot carries the body and the left hovers a few millimetres above the
-  // floor (not touching, so not planned), the root holding a 19 N m lean;
-  // clips of other lengths settle on both feet at 0.07%
-  // (docs/contact-control.md). Planned at the sole's corners or through the
+  // Measured 2.01%: the ground carries all but 16 N. On this clip the left
+  // foot turns over at its landing (tick 6) and lies on its top, not
+  // planned, the right foot carrying the body and the root a 19 N m lean;
+  // on clips of other lengths the outcome differs (0.07% to 56%:
+  // StandingOnClipsOfEveryLengthNeverDiverges, docs/contact-control.md). Planned at the sole's corners or through the
   // ankles, with backward-difference velocities, or with Bullet's one point
   // per step, it was 40-85%.
   EXPECT_LT(aware, 0.03);
@@ -321,6 +323,47 @@ TEST(ContactAware, AMinuteOfStandingInjectsNoEnergy) {
   EXPECT_LT(final, 1.5 * first);
   EXPECT_LT(first, 0.01);
   EXPECT_LT(worst, 4.0);
+}
+
+
+// Standing still is fragile (docs/contact-control.md, "Standing, clip by
+// clip"): the same pose held on clips of different lengths (the same frames;
+// only the floor fit's sums differ, in their last bits) settles in different
+// states, several with a foot turned over (its sole tilted past 90 degrees)
+// at the landing (tick 6) or after 10.8 s of quiet standing, the root then
+// carrying 2 to 56% of the body weight. What holds on every length: no
+// divergence event, and no planned force that pulls.
+// PDTRACK_CONTACT_VERBOSE=1 prints each run (the docs' table).
+TEST(ContactAware, StandingOnClipsOfEveryLengthNeverDiverges) {
+  for (const double clip_s : {3.0, 4.0, 5.0, 11.0, 16.0, 21.0, 31.0, 61.0}) {
+    OnTheGround g(test::still_motion(clip_s), true);
+    const auto& shapes = g.prepared->contact_model()->geometry;
+    const double weight = g.tracker.simulated_model().total_mass_kg() * 9.81;
+    std::vector<BodyPose> poses(18);
+    int first_over_45[2] = {-1, -1};
+    double tilt_deg[2] = {0.0, 0.0}, sum = 0.0;
+    int n = 0;
+    const int ticks = static_cast<int>(std::lround((clip_s - 1.0) * 100.0));
+    for (int k = 0; k < ticks; ++k) {
+      g.world.step();
+      for (const PlannedContact& c : g.tracker.planned_contacts()) ASSERT_GE(glm::dot(c.force_world_n, c.normal_world), 0.0);
+      g.tracker.read_poses(poses);
+      for (int f = 0; f < 2; ++f) {
+        const int foot = f == 0 ? left_foot : right_foot;
+        const Vec3 sole = poses[static_cast<size_t>(foot)].world_from_body * shapes[static_cast<size_t>(foot)].sole_down;
+        tilt_deg[f] = glm::degrees(std::acos(std::clamp(-sole.z, -1.0, 1.0)));
+        if (tilt_deg[f] > 45.0 && first_over_45[f] < 0) first_over_45[f] = k;
+      }
+      if (k >= 50) sum += glm::length(g.tracker.root_wrench().force_n) / weight, ++n;
+    }
+    EXPECT_EQ(g.tracker.status().divergence_events, 0) << clip_s;
+    if (std::getenv("PDTRACK_CONTACT_VERBOSE"))
+      std::printf("clip %.0f s: residual %.2f%% of body weight (from 0.5 s); feet first past 45 deg at tick %d / %d "
+                  "(left / right, -1 never), final tilt %.1f / %.1f deg; floor %.17g m, soles %.17g / %.17g m\n",
+                  clip_s, 100.0 * sum / n, first_over_45[0], first_over_45[1], tilt_deg[0], tilt_deg[1],
+                  g.prepared->floor().height_at_origin_m, g.prepared->floor().sole_extension_m[0],
+                  g.prepared->floor().sole_extension_m[1]);
+  }
 }
 
 }  // namespace
