@@ -109,6 +109,65 @@ TEST(Dynamics, StateRoundTripsThroughBullet) {
   }
 }
 
+// Joints faster than the limit are scaled down to it along their own axis,
+// the others and the root untouched, unless that would raise the kinetic
+// energy (1/2 qd^T H qd, by the mass matrix: an independent check of the
+// character's own energy); then every velocity is scaled by one factor.
+// Either way the energy never grows and no joint stays past the limit.
+// Wrong variants caught: each component clamped (the axis changes), the
+// root clamped too, no energy check, the factor of the fastest joint wrong.
+TEST(Dynamics, JointSpeedsAreHeldAlongTheirAxesAndNeverGainEnergy) {
+  const Model model = test::default_human();
+  BulletCharacter character(model);
+  MassMatrixWorkspace mw(model);
+  std::vector<double> H(static_cast<size_t>(model.dof() * model.dof()));
+  auto kinetic_j = [&](const State& s) {
+    mass_matrix(model, s, mw, H);
+    double e = 0.0;
+    for (int r = 0; r < model.dof(); ++r)
+      for (int c = 0; c < model.dof(); ++c)
+        e += 0.5 * s.velocity[static_cast<size_t>(r)] * H[static_cast<size_t>(r * model.dof() + c)] * s.velocity[static_cast<size_t>(c)];
+    return e;
+  };
+  constexpr double limit = 30.0;
+  std::mt19937_64 rng(11);
+  int per_joint = 0, uniform = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    State s = test::random_state(model, rng);
+    for (double& v : s.velocity) v *= trial % 2 == 0 ? 40.0 : 12.0;  // some joints past 30 rad/s, some not
+    State joint_clamped = s;
+    double fastest = 0.0;
+    int past = 0;
+    for (int b = 1; b < model.body_count(); ++b) {
+      const auto o = static_cast<size_t>(Model::dof_offset(b));
+      const double speed = glm::length(Vec3(s.velocity[o], s.velocity[o + 1], s.velocity[o + 2]));
+      fastest = std::max(fastest, speed);
+      if (speed <= limit) continue;
+      ++past;
+      for (size_t d = 0; d < 3; ++d) joint_clamped.velocity[o + d] *= limit / speed;
+    }
+    State expected = joint_clamped;
+    if (kinetic_j(joint_clamped) > kinetic_j(s)) {
+      for (size_t k = 0; k < s.velocity.size(); ++k) expected.velocity[k] = s.velocity[k] * limit / fastest;
+      ++uniform;
+    } else if (past > 0) {
+      ++per_joint;
+    }
+    character.set_state(s);
+    EXPECT_EQ(character.clamp_joint_speeds(limit), past);
+    State held;
+    character.read_state(held);
+    EXPECT_LT(max_abs_diff(held.velocity, expected.velocity), 1e-9) << trial;
+    EXPECT_LE(kinetic_j(held), kinetic_j(s) * (1.0 + 1e-12)) << trial;
+    for (int b = 1; b < model.body_count(); ++b) {
+      const auto o = static_cast<size_t>(Model::dof_offset(b));
+      EXPECT_LE(glm::length(Vec3(held.velocity[o], held.velocity[o + 1], held.velocity[o + 2])), limit + 1e-9);
+    }
+  }
+  EXPECT_GT(per_joint, 0);  // both branches taken
+  EXPECT_GT(uniform, 0);
+}
+
 // Bullet's own transforms, read after a step, are those of the state it
 // holds now (not the step-old cache), and agree with our kinematics.
 TEST(Dynamics, BulletPosesAfterAStepMatchOurForwardKinematics) {

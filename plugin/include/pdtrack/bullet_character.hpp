@@ -50,6 +50,13 @@ class BulletCharacter {
   // internal steps per stepSimulation() call keeps forces between them, and
   // this makes each step's forces exactly gravity plus what is added after it.
   void begin_tick();
+  // Scales down each joint's relative angular velocity whose magnitude
+  // exceeds max_rad_s to that magnitude, along its own axis, the root's
+  // left alone; should that raise the kinetic energy (slowing one joint can
+  // speed a body up in the world), every velocity is scaled by one factor
+  // instead, so that the fastest joint is at max_rad_s. It never adds
+  // energy. Returns how many joints were past the limit.
+  int clamp_joint_speeds(double max_rad_s);
 
   // Adds generalised forces for the next step (layout in state.hpp): joint
   // torques, and the root's [moment about its origin; force] as Bullet's base
@@ -70,6 +77,7 @@ class BulletCharacter {
                         std::span<const PointForce> external = {});
 
  private:
+  double kinetic_energy_j(const State& s) const;  // J, by our kinematics
   struct Scratch;
   void clear_forces_to_gravity(const Vec3& g);
   const Model& model_;

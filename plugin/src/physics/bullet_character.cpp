@@ -4,7 +4,12 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
+
+#include "dynamics/energy.hpp"
+#include "dynamics/kinematics.hpp"
 
 namespace pdtrack {
 namespace {
@@ -22,9 +27,15 @@ struct BulletCharacter::Scratch {
   btAlignedObjectArray<btScalar> r;
   btAlignedObjectArray<btVector3> v;
   btAlignedObjectArray<btMatrix3x3> m;
+  // clamp_joint_speeds: the state before and after, and its kinematics.
+  State before, after;
+  std::vector<BodyPose> poses;
+  std::vector<BodyVelocity> velocities;
 };
 
 BulletCharacter::BulletCharacter(const Model& model) : model_(model), scratch_(std::make_unique<Scratch>()) {
+  scratch_->poses.resize(static_cast<size_t>(model.body_count()));
+  scratch_->velocities.resize(static_cast<size_t>(model.body_count()));
   const int links = model.body_count() - 1;
   const Body& root = model.body(0);
   body_ = std::make_unique<btMultiBody>(links, root.mass_kg, bt(root.inertia_com_kgm2), /*fixedBase=*/false,
@@ -151,6 +162,52 @@ void BulletCharacter::clear_forces_to_gravity(const Vec3& g) {
 
 void BulletCharacter::begin_tick() {
   clear_forces_to_gravity(world_ ? from_bt(world_->getGravity()) : model_.gravity_world());
+}
+
+double BulletCharacter::kinetic_energy_j(const State& s) const {
+  forward_kinematics(model_, s, scratch_->poses);
+  body_velocities(model_, s, scratch_->poses, scratch_->velocities);
+  return pdtrack::kinetic_energy_j(model_, scratch_->poses, scratch_->velocities);
+}
+
+int BulletCharacter::clamp_joint_speeds(double max_rad_s) {
+  double fastest = 0.0;
+  for (int link = 0; link < body_->getNumLinks(); ++link) {
+    const btScalar* w = body_->getJointVelMultiDof(link);
+    fastest = std::max(fastest, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]));
+  }
+  if (!(fastest > max_rad_s)) return 0;  // the common case; NaN is the guard's
+  Scratch& k = *scratch_;
+  read_state(k.before);
+  k.after = k.before;
+  int clamped = 0;
+  for (int i = 1; i < model_.body_count(); ++i) {
+    const auto o = static_cast<size_t>(Model::dof_offset(i));
+    const double speed = glm::length(Vec3(k.after.velocity[o], k.after.velocity[o + 1], k.after.velocity[o + 2]));
+    if (!(speed > max_rad_s)) continue;
+    for (size_t d = 0; d < 3; ++d) k.after.velocity[o + d] *= max_rad_s / speed;
+    ++clamped;
+  }
+  // Slowing one joint can speed a body up in the world (a forearm turning
+  // against its upper arm), so the kinetic energy is checked; when it would
+  // grow, every velocity is scaled by one factor instead (energy times its
+  // square, below one).
+  if (kinetic_energy_j(k.after) > kinetic_energy_j(k.before)) {
+    k.after = k.before;
+    for (double& v : k.after.velocity) v *= max_rad_s / fastest;
+  }
+  // The velocities back (the positions as they were: read_state's are
+  // normalised copies).
+  const std::span<const double> v(k.after.velocity);
+  const Vec3 omega = block3(v, 0);
+  body_->setBaseOmega(bt(omega));
+  body_->setBaseVel(bt(block3(v, 3) + glm::cross(omega, k.after.rotation[0] * model_.body(0).com_m)));
+  for (int i = 1; i < model_.body_count(); ++i) {
+    const auto o = static_cast<size_t>(Model::dof_offset(i));
+    btScalar w[3] = {v[o], v[o + 1], v[o + 2]};
+    body_->setJointVelMultiDof(i - 1, w);
+  }
+  return clamped;
 }
 
 void BulletCharacter::forward_dynamics(std::span<const double> tau, std::span<double> qddot,
