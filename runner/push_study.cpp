@@ -138,6 +138,7 @@ TrackerSettings tracker_settings(const Setting& s, const EvaluationConfig& confi
   t.root = RootStrength{s.root, o.budget_force, o.budget_moment, true};
   t.contact.aware = s.controller == Controller::aware;
   t.muscles.blend_weight = 0.0;  // read_display_poses: the desired poses followed
+  t.recovery.events = o.state_events;
   return t;
 }
 
@@ -446,12 +447,13 @@ int run_push_study(const PushStudyOptions& o) {
                 "Push study: %zu clips (the first %g s of each), %d pushes per clip from %g to %g N s (evenly; each a "
                 "constant force for %g s at the centre of mass of a random body, at a random time in [1 s, the clip's "
                 "end - 1 s], in a random horizontal direction; seed %u), each simulated for %g s after the push, in "
-                "contact mode at scale %g; limited root %g m g and %g m g x 1 m; get-up clips: %s. Survived: the "
+                "contact mode at scale %g; limited root %g m g and %g m g x 1 m; get-up clips: %s; state events: %s. Survived: the "
                 "pelvis never came below half the desired pelvis's height above the floor. Recovered: "
                 "tracking and within %g deg and %g cm of the unpushed run's largest body error at the same clip "
                 "frame, from then to the end (at least %g s).\n\n",
                 clips.size(), o.max_seconds, o.pushes, o.min_ns, o.max_ns, o.push_s, o.seed, o.after_s,
-                config.scales.front(), budget_force, budget_moment, getups ? "yes" : "no (lifted by the root)", o.band_deg, o.band_cm, o.band_hold_s);
+                config.scales.front(), budget_force, budget_moment, getups ? "yes" : "no (lifted by the root)",
+                o.state_events ? "on" : "off (a push never unpins)", o.band_deg, o.band_cm, o.band_hold_s);
   md += line;
   md += "| controller | method | root | unpushed: stayed tracking / fell | pushes | stayed tracking | survived | "
         "knockdowns | falls | get-ups | lifts | back at the end | recovered | median time to the band (s) | mean peak "
@@ -523,6 +525,7 @@ int run_push_study(const PushStudyOptions& o) {
                 {"budget_force_mg", o.budget_force},
                 {"budget_moment_mg_m", o.budget_moment},
                 {"getup_clips", getups.has_value()},
+                {"state_events", o.state_events},
                 {"size_bins", bins}};
   for (const RootMode r : roots) j["study"]["root_modes"].push_back(root_name(r));
   for (const Controller c : controllers) j["study"]["controllers"].push_back(to_string(c));

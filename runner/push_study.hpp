@@ -24,6 +24,10 @@ struct PushStudyOptions {
   double band_deg = 5.0, band_cm = 5.0, band_hold_s = 0.2;
   double budget_force = 1.2, budget_moment = 0.1;  // the limited root's, fractions of m g and m g x 1 m
   std::string getup_dir;               // the DeepMimic get-up clips; empty: ../shared/mocap/deepmimic-extra if there
+  // The state machine's transitions from events (RecoverySettings::events).
+  // Off: a limited root keeps tracking through every push, so whether it
+  // stays up is the physics', not the 31 N s hit rule's.
+  bool state_events = true;
   std::string json_file, markdown_file;
 };
 

@@ -578,6 +578,8 @@ Action add_stress_command(CLI::App& app) {
   sub->add_option("--band-deg", o->pushes.band_deg, "Push study: recovered within this many degrees of the unpushed run's error")->capture_default_str();
   sub->add_option("--band-cm", o->pushes.band_cm, "Push study: ... and this many cm")->capture_default_str();
   sub->add_option("--band-hold", o->pushes.band_hold_s, "Push study: ... from then to the end, at least this long (s)")->capture_default_str();
+  sub->add_flag("!--no-state-events", o->pushes.state_events,
+               "Push study: the state machine's event transitions off (a limited root keeps tracking through a push)");
   sub->add_option("--getup-dir", o->pushes.getup_dir, "Push study: the DeepMimic get-up clips' folder (default: ../shared/mocap/deepmimic-extra if there)");
   sub->add_option("--json", o->json_file, "Write the results as JSON");
   sub->add_option("--markdown", o->markdown_file, "Write the table as Markdown");
@@ -589,7 +591,7 @@ Action add_stress_command(CLI::App& app) {
     if (!o->markdown_file.empty()) check_writable(o->markdown_file, o->run.force);
     const bool study = sub->count("--pushes") > 0;
     for (const char* only : {"--push-min", "--push-max", "--root-modes", "--after", "--budget-force", "--budget-moment",
-                             "--band-deg", "--band-cm", "--band-hold", "--getup-dir"})
+                             "--band-deg", "--band-cm", "--band-hold", "--getup-dir", "--no-state-events"})
       if (!study && sub->count(only) > 0) throw std::invalid_argument(std::string(only) + ": only with --pushes");
     if (study) {
       for (const char* ignored : {"--speed", "--push-newtons", "--push-at", "--push-body", "--garbage", "--recover-cm",

@@ -186,6 +186,30 @@ TEST(PushStudy, ATinyStudyIsDeterministicTheFullRootSurvivesAndThePushMatters) {
   EXPECT_EQ(fs::last_write_time(a), before);
 }
 
+// With the state machine's events off, a push never unpins: the limited
+// root keeps tracking through the 40 N s push that unpins it with them on
+// (above the 31 N s hit rule), and whether it stays up is the physics'.
+TEST(PushStudy, WithoutStateEventsALimitedRootTracksThroughThePush) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path dir = test::scratch_dir("push_study_events");
+  const std::string cli = std::string(PDTRACK_CLI) + " stress " + (test::shared_dir() / "mocap/cmu/02_01.bvh").string() +
+                          " --pushes 1 --push-min 40 --push-max 40 --methods local --root-modes limited"
+                          " --max-seconds 2.5 --after 2 --threads 1 --json ";
+  for (const bool events : {true, false}) {
+    const fs::path json = dir / (events ? "on.json" : "off.json");
+    int status = -1;
+    const std::string out = test::run_command(cli + json.string() + (events ? "" : " --no-state-events"), status);
+    ASSERT_EQ(status, 0) << out;
+    const nlohmann::json j = read_json(json);
+    EXPECT_EQ(j["study"]["state_events"].get<bool>(), events);
+    EXPECT_NE(out.find(events ? "state events: on" : "state events: off"), std::string::npos) << out;
+    const auto& pushed = j["runs"][1];
+    ASSERT_FALSE(pushed["push"].is_null());
+    EXPECT_EQ(pushed["left_tracking"].get<bool>(), events) << out;  // measured: unpinned with events, tracking without
+    EXPECT_EQ(pushed["knockdowns"].get<int>(), events ? 1 : 0) << out;
+  }
+}
+
 TEST(PushStudy, BadOptionsAreRefusedNamingTheOption) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = test::scratch_dir("push_study_bad");
@@ -201,6 +225,7 @@ TEST(PushStudy, BadOptionsAreRefusedNamingTheOption) {
       {"--pushes 2 --garbage 0.1", "--garbage: not with --pushes"},
       {"--root-modes full", "--root-modes: only with --pushes"},
       {"--pushes 2 --scales 1.0,1.1", "--scales: the push study runs one scale"},
+      {"--no-state-events", "--no-state-events: only with --pushes"},
   };
   for (const auto& [args, message] : cases) {
     int status = 0;
