@@ -109,8 +109,9 @@ TEST(Dynamics, StateRoundTripsThroughBullet) {
   }
 }
 
-// Joints faster than the limit are scaled down to it along their own axis,
-// the others and the root untouched, unless that would raise the kinetic
+// Joints (and the root's angular velocity) faster than the limit are scaled
+// down to it along their own axis, the others and the root's linear
+// velocity untouched, unless that would raise the kinetic
 // energy (1/2 qd^T H qd, by the mass matrix: an independent check of the
 // character's own energy); then every velocity is scaled by one factor.
 // Either way the energy never grows and no joint stays past the limit.
@@ -138,7 +139,7 @@ TEST(Dynamics, JointSpeedsAreHeldAlongTheirAxesAndNeverGainEnergy) {
     State joint_clamped = s;
     double fastest = 0.0;
     int past = 0;
-    for (int b = 1; b < model.body_count(); ++b) {
+    for (int b = 0; b < model.body_count(); ++b) {  // b = 0: the root's omega
       const auto o = static_cast<size_t>(Model::dof_offset(b));
       const double speed = glm::length(Vec3(s.velocity[o], s.velocity[o + 1], s.velocity[o + 2]));
       fastest = std::max(fastest, speed);
@@ -159,7 +160,7 @@ TEST(Dynamics, JointSpeedsAreHeldAlongTheirAxesAndNeverGainEnergy) {
     character.read_state(held);
     EXPECT_LT(max_abs_diff(held.velocity, expected.velocity), 1e-9) << trial;
     EXPECT_LE(kinetic_j(held), kinetic_j(s) * (1.0 + 1e-12)) << trial;
-    for (int b = 1; b < model.body_count(); ++b) {
+    for (int b = 0; b < model.body_count(); ++b) {
       const auto o = static_cast<size_t>(Model::dof_offset(b));
       EXPECT_LE(glm::length(Vec3(held.velocity[o], held.velocity[o + 1], held.velocity[o + 2])), limit + 1e-9);
     }

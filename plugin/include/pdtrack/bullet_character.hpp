@@ -51,8 +51,8 @@ class BulletCharacter {
   // this makes each step's forces exactly gravity plus what is added after it.
   void begin_tick();
   // Scales down each joint's relative angular velocity whose magnitude
-  // exceeds max_rad_s to that magnitude, along its own axis, the root's
-  // left alone; should that raise the kinetic energy (slowing one joint can
+  // exceeds max_rad_s to that magnitude, along its own axis, and the root's
+  // angular velocity likewise (its linear one left alone); should that raise the kinetic energy (slowing one joint can
   // speed a body up in the world), every velocity is scaled by one factor
   // instead, so that the fastest joint is at max_rad_s. It never adds
   // energy. Returns how many joints were past the limit.

@@ -166,7 +166,8 @@ struct TrackerSettings {
   // In contact mode: the contact-aware controller or the paper's.
   ContactControl contact;
   // While the character is hit (a push acting, and 0.5 s after) or not
-  // tracking, each joint's relative angular speed is held to this before
+  // tracking, each joint's relative angular speed (and the root's angular
+  // speed) is held to this before
   // every tick (rad/s; 0: off; BulletCharacter::clamp_joint_speeds, which
   // never adds energy). A hard hit on a light body (a 137 N s push on a
   // 0.5 kg hand) spins it at hundreds of rad/s, where Bullet's explicit

@@ -171,7 +171,10 @@ double BulletCharacter::kinetic_energy_j(const State& s) const {
 }
 
 int BulletCharacter::clamp_joint_speeds(double max_rad_s) {
-  double fastest = 0.0;
+  // The root's angular velocity counts as a joint's (a whole body spinning
+  // at hundreds of rad/s diverges the same way); its linear one is left.
+  const btVector3 base_omega = body_->getBaseOmega();
+  double fastest = base_omega.length();
   for (int link = 0; link < body_->getNumLinks(); ++link) {
     const btScalar* w = body_->getJointVelMultiDof(link);
     fastest = std::max(fastest, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]));
@@ -181,7 +184,7 @@ int BulletCharacter::clamp_joint_speeds(double max_rad_s) {
   read_state(k.before);
   k.after = k.before;
   int clamped = 0;
-  for (int i = 1; i < model_.body_count(); ++i) {
+  for (int i = 0; i < model_.body_count(); ++i) {  // the root's block: its omega (state.hpp)
     const auto o = static_cast<size_t>(Model::dof_offset(i));
     const double speed = glm::length(Vec3(k.after.velocity[o], k.after.velocity[o + 1], k.after.velocity[o + 2]));
     if (!(speed > max_rad_s)) continue;

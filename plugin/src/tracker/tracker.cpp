@@ -310,6 +310,12 @@ void Tracker::plan_contacts(const TrajectorySample& desired) {
   if (!plan) return;
   plan->clear();
   if (!settings_.contact.aware) return;
+  // Unpinned or dead the character follows no stance the plan could hold:
+  // it falls towards a clip frozen at the hit, or lies limp, and a plan
+  // would put ground forces under feet the motion no longer stands on.
+  // The paper's torques then, without ground forces (docs/recovery.md).
+  const RecoveryState state = recovery_->state();
+  if (state == RecoveryState::unpinned || state == RecoveryState::dead) return;
   Scratch& w = *scratch_;
   const ContactControl& control = settings_.contact;
   const Model& model = controller_model();
