@@ -242,10 +242,10 @@ LimpRun run_limp(const Limp& sc) {
 
 // Measured (docs/recovery.md, "Joint limits"), pushed from the front, from
 // behind and from the side (PDTRACK_RECOVERY_VERBOSE=1): lying (from 2 s
-// on) the worst joint is 0.015, 0.039 and 0.046 rad outside its limit;
+// on) the worst joint is 0.011, 0.038 and 0.046 rad outside its limit;
 // during the fall's impacts distal joints (hands, feet) are driven out for
-// a few ticks (10, 70 and 29 ticks with some joint more than 0.1 rad out,
-// of 500; the worst 0.20, 0.38, 0.31 rad); the knees at most 0.036 rad
+// a few ticks (10, 69 and 29 ticks with some joint more than 0.1 rad out,
+// of 500; the worst 0.19, 0.38, 0.31 rad); the knees at most 0.027 rad
 // past their 5 degrees of hyperextension. Without the limits: lying 1.50
 // rad out, 461 ticks beyond 0.1 rad, knees folded back 1.24 rad.
 TEST(JointLimits, HoldWhileLimpOnTheGround) {

@@ -84,7 +84,10 @@ class JointLimitConstraint : public btMultiBodyConstraint {
     const std::array<RowAxis, 2> axes = row_axes();
     for (size_t r = 0; r < 2; ++r) {
       const double total = made_[r] ? getAppliedImpulse(static_cast<int>(r)) + warm_[r] : 0.0;
-      warm_[r] = axes[r].valid ? std::clamp(factor * total, -m_maxAppliedImpulse, 0.0) : 0.0;
+      // Only a row whose joint is outside its limit now (a resting load): a
+      // joint that is inside and only approaching gets its row from zero.
+      const bool violated = axes[r].valid && axes[r].excess > 0.0;
+      warm_[r] = violated ? std::clamp(factor * total, -m_maxAppliedImpulse, 0.0) : 0.0;
       if (warm_[r] == 0.0) continue;
       for (int d = 0; d < 3; ++d)
         m_bodyA->addJointTorqueMultiDof(m_linkA, d, warm_[r] / step_s * axes[r].normal_body[d]);
