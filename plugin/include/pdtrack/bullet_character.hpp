@@ -77,7 +77,7 @@ class BulletCharacter {
                         std::span<const PointForce> external = {});
 
  private:
-  double kinetic_energy_j(const State& s) const;  // J, by our kinematics
+  void write_velocities(const State& s);  // the root's and the joints' velocities of s, positions untouched
   struct Scratch;
   void clear_forces_to_gravity(const Vec3& g);
   const Model& model_;

@@ -71,24 +71,16 @@ void BulletCharacter::remove_from(btMultiBodyDynamicsWorld& world) {
 }
 
 void BulletCharacter::set_state(const State& s) {
-  const Body& root = model_.body(0);
   const Quat& world_from_root = s.rotation[0];
-  const std::span<const double> v(s.velocity);
-  const Vec3 com_offset_world = world_from_root * root.com_m;
-  const Vec3 omega = block3(v, 0);
   // Bullet's base quaternion rotates world to base.
   body_->setWorldToBaseRot(bt(glm::conjugate(world_from_root)));
-  body_->setBasePos(bt(s.root_position_world_m + com_offset_world));
-  body_->setBaseOmega(bt(omega));
-  body_->setBaseVel(bt(block3(v, 3) + glm::cross(omega, com_offset_world)));
+  body_->setBasePos(bt(s.root_position_world_m + world_from_root * model_.body(0).com_m));
   for (int i = 1; i < model_.body_count(); ++i) {
     const Quat& q = s.rotation[static_cast<size_t>(i)];
     btScalar pos[4] = {q.x, q.y, q.z, q.w};
-    const int o = Model::dof_offset(i);
-    btScalar vel[3] = {v[static_cast<size_t>(o)], v[static_cast<size_t>(o) + 1], v[static_cast<size_t>(o) + 2]};
     body_->setJointPosMultiDof(i - 1, pos);
-    body_->setJointVelMultiDof(i - 1, vel);
   }
+  write_velocities(s);
   // Refresh the link caches (rotations, offsets, world transforms).
   body_->forwardKinematics(scratch_->world_to_local, scratch_->local_origin);
   body_->updateCollisionObjectWorldTransforms(scratch_->world_to_local, scratch_->local_origin);
@@ -164,10 +156,16 @@ void BulletCharacter::begin_tick() {
   clear_forces_to_gravity(world_ ? from_bt(world_->getGravity()) : model_.gravity_world());
 }
 
-double BulletCharacter::kinetic_energy_j(const State& s) const {
-  forward_kinematics(model_, s, scratch_->poses);
-  body_velocities(model_, s, scratch_->poses, scratch_->velocities);
-  return pdtrack::kinetic_energy_j(model_, scratch_->poses, scratch_->velocities);
+void BulletCharacter::write_velocities(const State& s) {
+  const std::span<const double> v(s.velocity);
+  const Vec3 omega = block3(v, 0);
+  body_->setBaseOmega(bt(omega));
+  body_->setBaseVel(bt(block3(v, 3) + glm::cross(omega, s.rotation[0] * model_.body(0).com_m)));
+  for (int i = 1; i < model_.body_count(); ++i) {
+    const auto o = static_cast<size_t>(Model::dof_offset(i));
+    btScalar w[3] = {v[o], v[o + 1], v[o + 2]};
+    body_->setJointVelMultiDof(i - 1, w);
+  }
 }
 
 int BulletCharacter::clamp_joint_speeds(double max_rad_s) {
@@ -194,22 +192,19 @@ int BulletCharacter::clamp_joint_speeds(double max_rad_s) {
   // Slowing one joint can speed a body up in the world (a forearm turning
   // against its upper arm), so the kinetic energy is checked; when it would
   // grow, every velocity is scaled by one factor instead (energy times its
-  // square, below one).
-  if (kinetic_energy_j(k.after) > kinetic_energy_j(k.before)) {
+  // square, below one). One configuration: its poses once, the velocities twice.
+  forward_kinematics(model_, k.before, k.poses);
+  auto energy_j = [&](const State& s) {
+    body_velocities(model_, s, k.poses, k.velocities);
+    return kinetic_energy_j(model_, k.poses, k.velocities);
+  };
+  if (energy_j(k.after) > energy_j(k.before)) {
     k.after = k.before;
     for (double& v : k.after.velocity) v *= max_rad_s / fastest;
   }
   // The velocities back (the positions as they were: read_state's are
   // normalised copies).
-  const std::span<const double> v(k.after.velocity);
-  const Vec3 omega = block3(v, 0);
-  body_->setBaseOmega(bt(omega));
-  body_->setBaseVel(bt(block3(v, 3) + glm::cross(omega, k.after.rotation[0] * model_.body(0).com_m)));
-  for (int i = 1; i < model_.body_count(); ++i) {
-    const auto o = static_cast<size_t>(Model::dof_offset(i));
-    btScalar w[3] = {v[o], v[o + 1], v[o + 2]};
-    body_->setJointVelMultiDof(i - 1, w);
-  }
+  write_velocities(k.after);
   return clamped;
 }
 

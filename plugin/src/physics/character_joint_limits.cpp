@@ -45,7 +45,6 @@ class JointLimitConstraint : public btMultiBodyConstraint {
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override {
     if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
-    rows_made_ = 0;
     for (int r = 0; r < m_numRows; ++r) {
       made_[static_cast<size_t>(r)] = false;
       internalSetAppliedImpulse(r, 0.0);
@@ -63,7 +62,6 @@ class JointLimitConstraint : public btMultiBodyConstraint {
   }
 
   void debugDraw(btIDebugDraw*) override {}
-  int rows_made() const { return rows_made_; }
 
   // Warm start, before the step: last step's impulse of each row (scaled
   // by Bullet's articulated warm-starting factor) applied as a joint torque
@@ -155,11 +153,9 @@ class JointLimitConstraint : public btMultiBodyConstraint {
     row.m_orgConstraint = this;
     row.m_orgDofIndex = index;
     made_[r] = true;
-    ++rows_made_;
   }
 
   JointLimit limit_;
-  int rows_made_ = 0;
   // Per row (swing, twist): made in the last step, the warm start applied now.
   std::array<bool, 2> made_{};
   std::array<double, 2> warm_{};
@@ -209,13 +205,6 @@ void CharacterJointLimits::apply_warm_start(double step_s, bool placed) {
     if (placed) c->forget_warm_start();  // teleported: last step's loads say nothing
     else c->apply_warm_start(step_s, factor);
   }
-}
-
-int CharacterJointLimits::last_row_count() const {
-  int n = 0;
-  if (enabled_)
-    for (const auto& c : constraints_) n += c->rows_made();
-  return n;
 }
 
 }  // namespace pdtrack

@@ -56,9 +56,8 @@ class CharacterJointLimits {
   // character_joint_limits.cpp); `placed`: the character was teleported
   // this tick, start the rows from zero.
   void apply_warm_start(double step_s, bool placed);
-  // The largest impulse magnitude any row applied in the last step (N m s), and the rows made.
+  // The largest impulse magnitude any row applied in the last step (N m s).
   double last_max_impulse_nms() const;
-  int last_row_count() const;
 
  private:
   btMultiBodyDynamicsWorld& world_;

@@ -83,7 +83,7 @@ void Recovery::apply_pushes(BulletCharacter& character, std::span<const BodyPose
   push_duration_s_.resize(kept);
   // The guard lasts while a push acts and hit_guard_s after (a hit limb's
   // spin decays within a few ticks: measured, docs/reliability.md).
-  hit_guard_left_s_ = kept > 0 || !pending_.empty() ? hit_guard_s : std::max(0.0, hit_guard_left_s_ - step_s);
+  hit_guard_left_s_ = kept > 0 ? hit_guard_s : std::max(0.0, hit_guard_left_s_ - step_s);
 }
 
 void Recovery::observe(const TickInput& in, RecoveryEvents& e) {
