@@ -23,6 +23,7 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
              const EvaluationConfig& c) {
   const double scale = motion->options().scale;
   PhysicsWorld world(1.0 / motion->rate_hz(), motion->options().gravity_world_m_s2);
+  world.set_contact_solver(c.solver);
   if (motion->contact_mode()) world.set_ground(ground_on(motion->floor()));
   Tracker tracker(world, motion, run_settings(method, c));
   std::optional<ContactMonitor> contact;

@@ -19,6 +19,7 @@ struct EvaluationConfig {
   std::vector<double> scales = {1.0, 1.1};
   TrackerSettings settings;     // every run's; each run sets its own error.method
   TrackedMotionOptions motion;  // every clip's; each scale sets its own scale
+  ContactSolverSettings solver;  // every run's world's
   int threads = 1;
   bool keep_errors = false;  // per-step, per-body errors (for --csv and --exr)
 };

@@ -145,9 +145,10 @@ TrackerSettings tracker_settings(const Setting& s, const EvaluationConfig& confi
 // One simulation: the clip from its first frame, `push` (none: the
 // reference run, which fills `reference_out`) and `ticks` ticks in all.
 Outcome simulate(const std::shared_ptr<const TrackedMotion>& prepared, const TrackerSettings& settings,
-                 const GetUps* getups, const PushStudyOptions& o, const Push* push, int ticks,
+                 const ContactSolverSettings& solver, const GetUps* getups, const PushStudyOptions& o, const Push* push, int ticks,
                  const Reference* reference, Reference* reference_out) {
   PhysicsWorld world(1.0 / prepared->rate_hz(), prepared->simulated_model().gravity_world());
+  world.set_contact_solver(solver);
   world.set_ground(ground_on(prepared->floor()));
   Tracker tracker(world, prepared, settings, [](const std::string&) {});  // events are counted in the status
   if (getups) tracker.set_getup_clips(getups->face_down, getups->face_up);
@@ -408,7 +409,7 @@ int run_push_study(const PushStudyOptions& o) {
     const size_t c = j / n_settings;
     int ticks = 0;
     for (const Push& p : pushes[c]) ticks = std::max(ticks, static_cast<int>(std::lround(p.at_s / h)) + after_ticks);
-    unpushed[j] = simulate(prepared[c], tracker_settings(settings[j % n_settings], config, o), g, o, nullptr, ticks,
+    unpushed[j] = simulate(prepared[c], tracker_settings(settings[j % n_settings], config, o), config.solver, g, o, nullptr, ticks,
                            nullptr, &references[j]);
     bar.update(++done, total);
   });
@@ -418,7 +419,7 @@ int run_push_study(const PushStudyOptions& o) {
     const size_t run = j / n_pushes, c = run / n_settings;
     const Push& p = pushes[c][j % n_pushes];
     const int ticks = static_cast<int>(std::lround(p.at_s / h)) + after_ticks;
-    pushed[j] = simulate(prepared[c], tracker_settings(settings[run % n_settings], config, o), g, o, &p, ticks,
+    pushed[j] = simulate(prepared[c], tracker_settings(settings[run % n_settings], config, o), config.solver, g, o, &p, ticks,
                          &references[run], nullptr);
     bar.update(++done, total);
   });

@@ -243,7 +243,9 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"velocity", std::string(to_string(c.settings.velocity))},
           {"model_error_fraction", c.motion.model_error_fraction},
           {"contact", c.motion.contact.enabled},
-          {"contact_aware", c.settings.contact.aware}};
+          {"contact_aware", c.settings.contact.aware},
+          {"solver_iterations", c.solver.iterations},
+          {"solver_warm_start", c.solver.warm_start}};
 }
 
 nlohmann::json stats_json(const ErrorStats& s) {

@@ -48,6 +48,11 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
   sub.add_option("--character", o.character, "A rig whose fitted character every clip drives (docs/rigs.md)");
   sub.add_flag("--force", o.force, "Overwrite existing output files");
   sub.add_option("--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
+  sub.add_option("--solver-iterations", o.solver_iterations, "Contact mode: Bullet's contact solver iterations per step")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub.add_flag("--solver-warm-start,!--no-solver-warm-start", o.solver_warm_start,
+               "Contact mode: multibody contacts start from the last step's impulses (docs/contacts.md)");
 }
 
 double parse_number(const std::string& text, const std::string& option) {
@@ -88,6 +93,8 @@ EvaluationConfig evaluation_config(const RunOptions& o) {
   c.motion.model_error_fraction = o.model_error_pct / 100.0;
   c.motion.contact.enabled = o.contact || o.contact_aware;
   c.threads = o.threads > 0 ? o.threads : default_thread_count();
+  c.solver.iterations = o.solver_iterations;
+  c.solver.warm_start = o.solver_warm_start;
   input_options(o);  // the trim too is checked before any clip is loaded
   return c;
 }

@@ -26,6 +26,8 @@ struct RunOptions {
   std::string map_file, subject_file;
   std::string animation, character;  // rigs: only this animation; every clip on this rig's character (docs/rigs.md)
   int threads = 0;  // 0: every core (default_thread_count)
+  int solver_iterations = ContactSolverSettings{}.iterations;  // Bullet's contact solver (pdtrack/physics_world.hpp)
+  bool solver_warm_start = ContactSolverSettings{}.warm_start;
 };
 
 // Registers the block on `command`, with `options`' current values as the

@@ -170,6 +170,7 @@ Trace simulate(const RetargetedMotion& clean, int clip_frames, ErrorMethod metho
     if (t.log.size() < 40) t.log.push_back(line);
   };
   PhysicsWorld world(1.0 / setup.rate_hz, options.motion.gravity_world_m_s2);
+  world.set_contact_solver(setup.config.solver);
   Tracker tracker(world, motion, options);
   const int bodies = tracker.simulated_model().body_count();
   t.ticks = tracker.trajectory().frame_count() - 1;
@@ -462,6 +463,7 @@ int run_soak(const Options& o) {
   TrackerOptions options = setup.tracker_options(method);
   options.settings.loop = true;
   PhysicsWorld world(1.0 / setup.rate_hz, options.motion.gravity_world_m_s2);
+  world.set_contact_solver(setup.config.solver);
   Tracker tracker(world, setup.clips.front().motion, options);
   const Model& model = tracker.simulated_model();
   const auto bodies = static_cast<size_t>(model.body_count());

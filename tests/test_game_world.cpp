@@ -112,5 +112,31 @@ TEST(PhysicsWorld, AdvanceCountsTheTicksItDrops) {
   EXPECT_EQ(world.ticks(), 13);
 }
 
+// The contact solver's settings reach Bullet's solver info (its defaults
+// when none are set) and read back; the warm start is one bit of the
+// solver mode, set and cleared without touching the others; bad values are
+// refused and change nothing.
+TEST(PhysicsWorld, ContactSolverSettingsReachBulletAndReadBack) {
+  PhysicsWorld world;
+  const btContactSolverInfo& info = world.bullet().getSolverInfo();
+  const int mode = info.m_solverMode;
+  ContactSolverSettings s = world.contact_solver();
+  EXPECT_EQ(s.iterations, 10);  // Bullet's
+  EXPECT_FALSE(s.warm_start);
+  s.iterations = 100;
+  s.warm_start = true;
+  world.set_contact_solver(s);
+  EXPECT_EQ(info.m_numIterations, 100);
+  EXPECT_EQ(info.m_solverMode, mode | SOLVER_USE_ARTICULATED_WARMSTARTING);
+  EXPECT_EQ(world.contact_solver().iterations, 100);
+  EXPECT_TRUE(world.contact_solver().warm_start);
+  s.warm_start = false;
+  world.set_contact_solver(s);
+  EXPECT_EQ(info.m_solverMode, mode);
+  s.iterations = 0;
+  EXPECT_THROW(world.set_contact_solver(s), std::invalid_argument);
+  EXPECT_EQ(info.m_numIterations, 100);
+}
+
 }  // namespace
 }  // namespace pdtrack

@@ -80,6 +80,10 @@ struct ContactSolverSettings {
   double cfm = 0.0;           // constraint force mixing: softness
   bool split_impulse = true;  // rigid props only: position correction kept apart from the velocities;
                               // btMultiBodyConstraintSolver always folds it into the velocity (Baumgarte)
+  // Multibody contacts start from the last step's normal impulse (Bullet's
+  // SOLVER_USE_ARTICULATED_WARMSTARTING, scaled by its articulated warm-starting
+  // factor, and only where the contact's right-hand side changed by less than 2x).
+  bool warm_start = false;
 };
 
 class PhysicsWorld {

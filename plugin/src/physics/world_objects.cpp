@@ -195,11 +195,14 @@ void PhysicsWorld::set_contact_solver(const ContactSolverSettings& s) {
   info.m_erp2 = s.contact_erp;
   info.m_globalCfm = s.cfm;
   info.m_splitImpulse = s.split_impulse ? 1 : 0;
+  if (s.warm_start) info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+  else info.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
 }
 
 ContactSolverSettings PhysicsWorld::contact_solver() const {
   const btContactSolverInfo& info = world_->getSolverInfo();
-  return ContactSolverSettings{info.m_numIterations, info.m_erp2, info.m_globalCfm, info.m_splitImpulse != 0};
+  return ContactSolverSettings{info.m_numIterations, info.m_erp2, info.m_globalCfm, info.m_splitImpulse != 0,
+                               (info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING) != 0};
 }
 
 }  // namespace pdtrack
