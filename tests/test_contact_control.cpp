@@ -175,15 +175,30 @@ TrackerSettings aware_settings(bool aware) {
   return s;
 }
 
+// Bullet's contact solver run to convergence: 100 iterations (Bullet's
+// default is 10; pybullet's 50). With fewer the solver, which starts every
+// multibody contact from zero, delivers a landing body's load only in part,
+// and the ankle torque planned for the whole of it turns a 1.3 kg foot over
+// (docs/contact-control.md, "Standing: the contact solver"): a foot passes
+// 45 degrees on all 8 clip lengths of StandingOnClipsOfEveryLength at 10
+// iterations, on 3 at 50, on none at 100.
+ContactSolverSettings converged() {
+  ContactSolverSettings s;
+  s.iterations = 100;
+  return s;
+}
+
 // A motion prepared in contact mode, a world with the ground at its fitted
-// floor, and a tracker on it (contact-aware or the paper's).
+// floor and the given contact solver, and a tracker on it (contact-aware or
+// the paper's).
 struct OnTheGround {
   std::shared_ptr<const TrackedMotion> prepared;
   PhysicsWorld world;
   Tracker tracker;
 
-  OnTheGround(const RetargetedMotion& motion, bool aware)
-      : prepared(prepare_motion(motion, contact_mode())), tracker(grounded(world, *prepared), prepared, aware_settings(aware)) {}
+  OnTheGround(const RetargetedMotion& motion, bool aware, const ContactSolverSettings& solver = {})
+      : prepared(prepare_motion(motion, contact_mode())),
+        tracker(grounded(world, *prepared, solver), prepared, aware_settings(aware)) {}
 
  private:
   static TrackedMotionOptions contact_mode() {
@@ -192,16 +207,17 @@ struct OnTheGround {
     return o;
   }
   // The ground goes in before the tracker places the character.
-  static PhysicsWorld& grounded(PhysicsWorld& world, const TrackedMotion& motion) {
+  static PhysicsWorld& grounded(PhysicsWorld& world, const TrackedMotion& motion, const ContactSolverSettings& solver) {
     world.set_ground(ground_on(motion.floor()));
+    world.set_contact_solver(solver);
     return world;
   }
 };
 
 // The mean residual root force over ticks [from, to) of a still pose on the
 // ground, as a fraction of the body weight.
-double standing_residual(bool aware, std::vector<PlannedContact>* planned = nullptr) {
-  OnTheGround g(test::still_motion(3.0), aware);
+double standing_residual(bool aware, const ContactSolverSettings& solver, std::vector<PlannedContact>* planned = nullptr) {
+  OnTheGround g(test::still_motion(3.0), aware, solver);
   Tracker& tracker = g.tracker;
   PhysicsWorld& world = g.world;
   const double weight = tracker.simulated_model().total_mass_kg() * 9.81;
@@ -220,17 +236,16 @@ double standing_residual(bool aware, std::vector<PlannedContact>* planned = null
 
 TEST(ContactAware, TheGroundCarriesAStandingCharacterNotTheRoot) {
   std::vector<PlannedContact> planned;
-  const double aware = standing_residual(true, &planned), unaware = standing_residual(false);
-  std::printf("standing: residual root force %.2f%% of body weight contact-aware, %.1f%% unaware\n", 100 * aware,
+  const double aware = standing_residual(true, converged(), &planned), unaware = standing_residual(false, converged());
+  std::printf("standing: residual root force %.3f%% of body weight contact-aware, %.1f%% unaware\n", 100 * aware,
               100 * unaware);
-  // Measured 2.01%: the ground carries all but 16 N. On this clip the left
-  // foot turns over at its landing (tick 6) and lies on its top, not
-  // planned, the right foot carrying the body and the root a 19 N m lean;
-  // on clips of other lengths the outcome differs (0.07% to 56%:
-  // StandingOnClipsOfEveryLengthNeverDiverges, docs/contact-control.md). Planned at the sole's corners or through the
+  // Measured 0.013%: the ground carries all but 0.1 N. With Bullet's 10
+  // iterations a foot turns over at its landing (tick 6) and the outcome is
+  // chance (2% to 56% by clip length: StandingOnClipsOfEveryLength...,
+  // docs/contact-control.md). Planned at the sole's corners or through the
   // ankles, with backward-difference velocities, or with Bullet's one point
   // per step, it was 40-85%.
-  EXPECT_LT(aware, 0.03);
+  EXPECT_LT(aware, 0.0003);
   EXPECT_NEAR(unaware, 1.0, 0.02);  // measured 100.0%: the root carries the whole weight
   ASSERT_FALSE(planned.empty());
   for (const PlannedContact& c : planned) {
@@ -287,11 +302,12 @@ namespace {
 // (translational, of each body's centre of mass, from the poses'
 // differences over a tick) does not grow from the first ten seconds to the
 // last, and the character comes to rest as the contact-unaware one does
-// (measured 0.0051 J over the first ten seconds as the feet settle, below
-// 1e-4 J over the last, 1.9 J at worst; the design that planned through the
-// ankles rocked at 2.25 J with 112 J peaks: docs/contact-control.md).
+// (with the solver converged, measured 2.5e-10 J over the first ten seconds,
+// 4.5e-16 J over the last, 5.1e-8 J at worst; with Bullet's 10 iterations
+// and a foot turned over, 0.77 J and 195 J; the design that planned through
+// the ankles rocked at 2.25 J with 112 J peaks: docs/contact-control.md).
 TEST(ContactAware, AMinuteOfStandingInjectsNoEnergy) {
-  OnTheGround g(test::still_motion(60.0), true);
+  OnTheGround g(test::still_motion(60.0), true, converged());
   Tracker& tracker = g.tracker;
   PhysicsWorld& world = g.world;
   const Model& model = tracker.simulated_model();
@@ -316,55 +332,64 @@ TEST(ContactAware, AMinuteOfStandingInjectsNoEnergy) {
     if (k < window + 100 && k >= 100) first += kinetic_j / window;
     if (k >= ticks - window) final += kinetic_j / window;
   }
-  std::printf("standing a minute, contact-aware: kinetic energy mean %.6f J (first 10 s) %.3g J (last 10 s), max %.3f J\n",
+  std::printf("standing a minute, contact-aware: kinetic energy mean %.3g J (first 10 s) %.3g J (last 10 s), max %.3g J\n",
               first, final, worst);
   EXPECT_EQ(tracker.status().divergence_events, 0);
-  EXPECT_LT(final, 5e-5);
+  EXPECT_LT(final, 1e-14);
   EXPECT_LT(final, 1.5 * first);
-  EXPECT_LT(first, 0.01);
-  EXPECT_LT(worst, 4.0);
+  EXPECT_LT(first, 5e-10);
+  EXPECT_LT(worst, 1e-7);
 }
 
 
-// Standing still is fragile (docs/contact-control.md, "Standing, clip by
-// clip"): the same pose held on clips of different lengths (the same frames;
-// only the floor fit's sums differ, in their last bits) settles in different
-// states, several with a foot turned over (its sole tilted past 90 degrees)
-// at the landing (tick 6) or after 10.8 s of quiet standing, the root then
-// carrying 2 to 56% of the body weight. What holds on every length: no
-// divergence event, and no planned force that pulls.
-// PDTRACK_CONTACT_VERBOSE=1 prints each run (the docs' table).
-TEST(ContactAware, StandingOnClipsOfEveryLengthNeverDiverges) {
-  for (const double clip_s : {3.0, 4.0, 5.0, 11.0, 16.0, 21.0, 31.0, 61.0}) {
-    OnTheGround g(test::still_motion(clip_s), true);
-    const auto& shapes = g.prepared->contact_model()->geometry;
-    const double weight = g.tracker.simulated_model().total_mass_kg() * 9.81;
-    std::vector<BodyPose> poses(18);
-    int first_over_45[2] = {-1, -1};
-    double tilt_deg[2] = {0.0, 0.0}, sum = 0.0;
-    int n = 0;
-    const int ticks = static_cast<int>(std::lround((clip_s - 1.0) * 100.0));
-    for (int k = 0; k < ticks; ++k) {
-      g.world.step();
-      for (const PlannedContact& c : g.tracker.planned_contacts()) ASSERT_GE(glm::dot(c.force_world_n, c.normal_world), 0.0);
-      g.tracker.read_poses(poses);
-      for (int f = 0; f < 2; ++f) {
-        const int foot = f == 0 ? left_foot : right_foot;
-        const Vec3 sole = poses[static_cast<size_t>(foot)].world_from_body * shapes[static_cast<size_t>(foot)].sole_down;
-        tilt_deg[f] = glm::degrees(std::acos(std::clamp(-sole.z, -1.0, 1.0)));
-        if (tilt_deg[f] > 45.0 && first_over_45[f] < 0) first_over_45[f] = k;
+// Standing still on clips of different lengths (the same frames; only the
+// floor fit's sums differ, in their last bits). With Bullet's 10 solver
+// iterations it is chance (docs/contact-control.md, "Standing, clip by
+// clip"): several lengths end with a foot turned over (its sole past 45
+// degrees) at the landing (tick 6) or later, the root then carrying 2 to
+// 85% of the body weight; what holds there is no divergence event and no
+// planned force that pulls. With the solver converged (50 iterations) every
+// length stands on flat feet with the root carrying almost nothing
+// (measured 0.013-0.020% on each). PDTRACK_CONTACT_VERBOSE=1 prints each run
+// (the docs' table).
+TEST(ContactAware, StandingOnClipsOfEveryLength) {
+  for (const int iterations : {ContactSolverSettings{}.iterations, converged().iterations}) {
+    ContactSolverSettings solver;
+    solver.iterations = iterations;
+    for (const double clip_s : {3.0, 4.0, 5.0, 11.0, 16.0, 21.0, 31.0, 61.0}) {
+      OnTheGround g(test::still_motion(clip_s), true, solver);
+      const auto& shapes = g.prepared->contact_model()->geometry;
+      const double weight = g.tracker.simulated_model().total_mass_kg() * 9.81;
+      std::vector<BodyPose> poses(18);
+      int first_over_45[2] = {-1, -1};
+      double tilt_deg[2] = {0.0, 0.0}, sum = 0.0;
+      int n = 0;
+      const int ticks = static_cast<int>(std::lround((clip_s - 1.0) * 100.0));
+      for (int k = 0; k < ticks; ++k) {
+        g.world.step();
+        for (const PlannedContact& c : g.tracker.planned_contacts())
+          ASSERT_GE(glm::dot(c.force_world_n, c.normal_world), 0.0);
+        g.tracker.read_poses(poses);
+        for (int f = 0; f < 2; ++f) {
+          const int foot = f == 0 ? left_foot : right_foot;
+          const Vec3 sole = poses[static_cast<size_t>(foot)].world_from_body * shapes[static_cast<size_t>(foot)].sole_down;
+          tilt_deg[f] = glm::degrees(std::acos(std::clamp(-sole.z, -1.0, 1.0)));
+          if (tilt_deg[f] > 45.0 && first_over_45[f] < 0) first_over_45[f] = k;
+        }
+        if (k >= 50) sum += glm::length(g.tracker.root_wrench().force_n) / weight, ++n;
       }
-      if (k >= 50) sum += glm::length(g.tracker.root_wrench().force_n) / weight, ++n;
+      EXPECT_EQ(g.tracker.status().divergence_events, 0) << clip_s;
+      if (iterations == converged().iterations) {
+        EXPECT_LT(sum / n, 0.0005) << clip_s << " s";
+        EXPECT_EQ(first_over_45[0], -1) << clip_s << " s";
+        EXPECT_EQ(first_over_45[1], -1) << clip_s << " s";
+      }
+      if (std::getenv("PDTRACK_CONTACT_VERBOSE"))
+        std::printf("%d iterations, clip %.0f s: residual %.3f%% of body weight (from 0.5 s); feet first past 45 deg "
+                    "at tick %d / %d (left / right, -1 never), final tilt %.1f / %.1f deg\n",
+                    iterations, clip_s, 100.0 * sum / n, first_over_45[0], first_over_45[1], tilt_deg[0], tilt_deg[1]);
     }
-    EXPECT_EQ(g.tracker.status().divergence_events, 0) << clip_s;
-    if (std::getenv("PDTRACK_CONTACT_VERBOSE"))
-      std::printf("clip %.0f s: residual %.2f%% of body weight (from 0.5 s); feet first past 45 deg at tick %d / %d "
-                  "(left / right, -1 never), final tilt %.1f / %.1f deg; floor %.17g m, soles %.17g / %.17g m\n",
-                  clip_s, 100.0 * sum / n, first_over_45[0], first_over_45[1], tilt_deg[0], tilt_deg[1],
-                  g.prepared->floor().height_at_origin_m, g.prepared->floor().sole_extension_m[0],
-                  g.prepared->floor().sole_extension_m[1]);
   }
 }
-
 }  // namespace
 }  // namespace pdtrack

@@ -1,6 +1,7 @@
 // Inverse dynamics against Bullet's forward dynamics, and H(q) against ID.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -109,15 +110,18 @@ TEST(Dynamics, StateRoundTripsThroughBullet) {
   }
 }
 
-// Joints (and the root's angular velocity) faster than the limit are scaled
-// down to it along their own axis, the others and the root's linear
-// velocity untouched, unless that would raise the kinetic
+// Every body's world angular speed is held to the limit: from the root to
+// the leaves, a body turning faster has its joint's velocity scaled down
+// along its own axis just enough (the body ends at the limit, no slower),
+// the root's linear velocity untouched, unless that would raise the kinetic
 // energy (1/2 qd^T H qd, by the mass matrix: an independent check of the
 // character's own energy); then every velocity is scaled by one factor.
-// Either way the energy never grows and no joint stays past the limit.
-// Wrong variants caught: each component clamped (the axis changes), the
-// root clamped too, no energy check, the factor of the fastest joint wrong.
-TEST(Dynamics, JointSpeedsAreHeldAlongTheirAxesAndNeverGainEnergy) {
+// Either way the energy never grows and no body turns faster than the
+// limit (world velocities by our kinematics). Wrong variants caught: the
+// joints' relative speeds held instead of the bodies' (the old rule), a
+// parent's unclamped velocity used for its children, each component
+// clamped (the axis changes), no energy check, the fallback's factor wrong.
+TEST(Dynamics, AngularSpeedsAreHeldInTheWorldAlongTheJointsAxesAndNeverGainEnergy) {
   const Model model = test::default_human();
   BulletCharacter character(model);
   MassMatrixWorkspace mw(model);
@@ -130,43 +134,67 @@ TEST(Dynamics, JointSpeedsAreHeldAlongTheirAxesAndNeverGainEnergy) {
         e += 0.5 * s.velocity[static_cast<size_t>(r)] * H[static_cast<size_t>(r * model.dof() + c)] * s.velocity[static_cast<size_t>(c)];
     return e;
   };
+  std::vector<BodyPose> poses(18);
+  std::vector<BodyVelocity> velocities(18);
+  auto world_speeds = [&](const State& s) {
+    forward_kinematics(model, s, poses);
+    body_velocities(model, s, poses, velocities);
+    std::vector<double> w;
+    for (const BodyVelocity& v : velocities) w.push_back(glm::length(v.omega_world));
+    return w;
+  };
+  auto block = [](const State& s, int b) { return block3(std::span<const double>(s.velocity), Model::dof_offset(b)); };
   constexpr double limit = 30.0;
   std::mt19937_64 rng(11);
-  int per_joint = 0, uniform = 0;
-  for (int trial = 0; trial < 40; ++trial) {
+  int per_joint = 0, uniform = 0, untouched = 0;
+  for (int trial = 0; trial < 60; ++trial) {
     State s = test::random_state(model, rng);
-    for (double& v : s.velocity) v *= trial % 2 == 0 ? 40.0 : 12.0;  // some joints past 30 rad/s, some not
-    State joint_clamped = s;
-    double fastest = 0.0;
-    int past = 0;
-    for (int b = 0; b < model.body_count(); ++b) {  // b = 0: the root's omega
-      const auto o = static_cast<size_t>(Model::dof_offset(b));
-      const double speed = glm::length(Vec3(s.velocity[o], s.velocity[o + 1], s.velocity[o + 2]));
-      fastest = std::max(fastest, speed);
-      if (speed <= limit) continue;
-      ++past;
-      for (size_t d = 0; d < 3; ++d) joint_clamped.velocity[o + d] *= limit / speed;
-    }
-    State expected = joint_clamped;
-    if (kinetic_j(joint_clamped) > kinetic_j(s)) {
-      for (size_t k = 0; k < s.velocity.size(); ++k) expected.velocity[k] = s.velocity[k] * limit / fastest;
-      ++uniform;
-    } else if (past > 0) {
-      ++per_joint;
-    }
+    const double gain = trial % 3 == 0 ? 25.0 : trial % 3 == 1 ? 8.0 : 2.0;  // some bodies past 30 rad/s, some not
+    for (double& v : s.velocity) v *= gain;
+    const std::vector<double> before = world_speeds(s);
+    const double fastest = *std::max_element(before.begin(), before.end());
     character.set_state(s);
-    EXPECT_EQ(character.clamp_joint_speeds(limit), past);
+    const int slowed = character.clamp_angular_speeds(limit);
     State held;
     character.read_state(held);
-    EXPECT_LT(max_abs_diff(held.velocity, expected.velocity), 1e-9) << trial;
+    const std::vector<double> after = world_speeds(held);
     EXPECT_LE(kinetic_j(held), kinetic_j(s) * (1.0 + 1e-12)) << trial;
-    for (int b = 0; b < model.body_count(); ++b) {
-      const auto o = static_cast<size_t>(Model::dof_offset(b));
-      EXPECT_LE(glm::length(Vec3(held.velocity[o], held.velocity[o + 1], held.velocity[o + 2])), limit + 1e-9);
+    for (int b = 0; b < model.body_count(); ++b) EXPECT_LE(after[static_cast<size_t>(b)], limit + 1e-9) << trial << " body " << b;
+    if (fastest <= limit) {
+      EXPECT_EQ(slowed, 0);
+      EXPECT_LT(max_abs_diff(held.velocity, s.velocity), 1e-12) << trial;
+      ++untouched;
+      continue;
     }
+    EXPECT_GT(slowed, 0) << trial;
+    // Which branch: one factor for every velocity, or each joint its own.
+    const double f = limit / fastest;
+    bool one_factor = true;
+    for (size_t k = 0; k < s.velocity.size(); ++k) one_factor &= std::abs(held.velocity[k] - f * s.velocity[k]) < 1e-9;
+    if (one_factor) {
+      ++uniform;
+      continue;
+    }
+    ++per_joint;
+    EXPECT_LT(glm::length(Vec3(held.velocity[3], held.velocity[4], held.velocity[5]) -
+                          Vec3(s.velocity[3], s.velocity[4], s.velocity[5])), 1e-12) << trial;  // the root's linear velocity
+    int scaled = 0;
+    for (int b = 0; b < model.body_count(); ++b) {
+      const Vec3 u = block(s, b), v = block(held, b);
+      const double k = glm::length(u) > 0 ? glm::dot(v, u) / glm::dot(u, u) : 1.0;
+      EXPECT_LT(glm::length(v - k * u), 1e-9) << trial << " body " << b;  // along its own axis
+      EXPECT_GE(k, -1e-12);
+      EXPECT_LE(k, 1.0 + 1e-12);
+      if (k < 1.0 - 1e-12) {
+        ++scaled;
+        EXPECT_NEAR(after[static_cast<size_t>(b)], limit, 1e-9) << trial << " body " << b;  // just enough
+      }
+    }
+    EXPECT_EQ(scaled, slowed) << trial;
   }
-  EXPECT_GT(per_joint, 0);  // both branches taken
+  EXPECT_GT(per_joint, 0);  // every branch taken
   EXPECT_GT(uniform, 0);
+  EXPECT_GT(untouched, 0);
 }
 
 // Bullet's own transforms, read after a step, are those of the state it

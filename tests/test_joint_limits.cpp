@@ -321,7 +321,7 @@ TEST(JointLimits, AreOffWhileTracking) {
 // (bench/bench_recovery.cpp's dead case, where the guard once caught a
 // forearm at 2.6e4 rad/s at tick 71).
 TrackerStatus lie_dead(bool limits, double seconds, Ground::Shape shape = Ground::Shape::plane,
-                       double max_joint_speed_rad_s = TrackerSettings{}.max_joint_speed_rad_s) {
+                       double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s) {
   RetargetedMotion motion = load_motion(default_motion_file());
   motion.frames.resize(static_cast<size_t>(std::lround((seconds + 1.0) * 100.0)), motion.frames.front());
   for (State& f : motion.frames) f = motion.frames.front();
@@ -334,7 +334,7 @@ TrackerStatus lie_dead(bool limits, double seconds, Ground::Shape shape = Ground
   TrackerSettings s;
   s.loop = true;
   s.recovery.joint_limits = limits;
-  s.max_joint_speed_rad_s = max_joint_speed_rad_s;
+  s.max_angular_speed_rad_s = max_angular_speed_rad_s;
   Tracker tracker(world, prepared, s);
   tracker.force_state(RecoveryState::dead);
   const int ticks = static_cast<int>(std::lround(seconds * 100.0));

@@ -264,7 +264,7 @@ struct Scenario {
   // not re-anchored is far from where the character lies.
   Vec3 clip_offset_m = Vec3(0.0);
   double clip_yaw_rad = 0.0;
-  double max_joint_speed_rad_s = TrackerSettings{}.max_joint_speed_rad_s;
+  double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s;
 };
 
 RetargetedMotion getup_clip(const char* name) {
@@ -284,7 +284,7 @@ Timeline run(const Scenario& sc) {
   TrackerSettings settings;
   settings.root = sc.root;
   settings.muscles.blend_weight = 0.0;  // read_display_poses: the desired poses followed
-  settings.max_joint_speed_rad_s = sc.max_joint_speed_rad_s;
+  settings.max_angular_speed_rad_s = sc.max_angular_speed_rad_s;
   Tracker tracker(world, prepared, settings);
   if (sc.getup_clips)
     tracker.set_getup_clips(getup_clip("humanoid3d_getup_facedown.txt"), getup_clip("humanoid3d_getup_faceup.txt"));
@@ -359,12 +359,12 @@ TEST(Recovery, UnderAFullRootNoPushEverLeavesTracking) {
   }
 }
 
-// A hard hit on a light body: 137 N s on a 0.5 kg hand spins its joint at
+// A hard hit on a light body: 137 N s on a 0.5 kg hand spins it at
 // hundreds of rad/s, and Bullet's explicit step of the velocity terms grows
 // without bound within a few ticks (the push study's divergence events under
-// a full root). Held to TrackerSettings::max_joint_speed_rad_s it stays
+// a full root). Held to TrackerSettings::max_angular_speed_rad_s it stays
 // finite; without the hold the guard has to reset the character.
-TEST(Recovery, AHardHitOnAHandStaysFiniteUnderTheJointSpeedLimit) {
+TEST(Recovery, AHardHitOnAHandStaysFiniteUnderTheAngularSpeedLimit) {
   for (const Vec3 direction : {Vec3(-1.0, 0.0, 0.0), Vec3(0.0, -1.0, 0.0), Vec3(1.0, 0.0, 0.0)}) {
     Scenario sc;
     sc.impulse_ns = 137.0;
@@ -373,14 +373,14 @@ TEST(Recovery, AHardHitOnAHandStaysFiniteUnderTheJointSpeedLimit) {
     sc.duration_s = 2.0;
     const Timeline held = run(sc);
     EXPECT_EQ(held.status.divergence_events, 0) << held.status.last_event;
-    EXPECT_GT(held.status.joint_speed_clamped_ticks, 0);
+    EXPECT_GT(held.status.angular_speed_clamped_ticks, 0);
     EXPECT_EQ(held.first_tick(RecoveryState::unpinned), -1);  // a full root: it stays tracking
-    sc.max_joint_speed_rad_s = 0.0;
+    sc.max_angular_speed_rad_s = 0.0;
     const Timeline free_spin = run(sc);
     if (verbose())
-      std::printf("hand hit: clamped %lld ticks, 0 events; without: %d events (%s)\n", held.status.joint_speed_clamped_ticks,
+      std::printf("hand hit: clamped %lld ticks, 0 events; without: %d events (%s)\n", held.status.angular_speed_clamped_ticks,
                   free_spin.status.divergence_events, free_spin.status.last_event.c_str());
-    EXPECT_EQ(free_spin.status.joint_speed_clamped_ticks, 0);
+    EXPECT_EQ(free_spin.status.angular_speed_clamped_ticks, 0);
     EXPECT_GT(free_spin.status.divergence_events, 0);  // measured 2, 4 and 4
   }
 }

@@ -50,13 +50,14 @@ class BulletCharacter {
   // internal steps per stepSimulation() call keeps forces between them, and
   // this makes each step's forces exactly gravity plus what is added after it.
   void begin_tick();
-  // Scales down each joint's relative angular velocity whose magnitude
-  // exceeds max_rad_s to that magnitude, along its own axis, and the root's
-  // angular velocity likewise (its linear one left alone); should that raise the kinetic energy (slowing one joint can
-  // speed a body up in the world), every velocity is scaled by one factor
-  // instead, so that the fastest joint is at max_rad_s. It never adds
-  // energy. Returns how many joints were past the limit.
-  int clamp_joint_speeds(double max_rad_s);
+  // Holds every body's world angular speed to max_rad_s: from the root to
+  // the leaves, a body turning faster has its joint's relative velocity (the
+  // root: its angular velocity) scaled down along its own axis, just enough;
+  // linear velocities are left alone. Should that raise the kinetic energy
+  // (slowing one joint can speed a body up), every velocity is scaled by one
+  // factor instead, so that the fastest body turns at max_rad_s. It never
+  // adds energy. Returns how many joints (the root counts as one) it slowed.
+  int clamp_angular_speeds(double max_rad_s);
 
   // Adds generalised forces for the next step (layout in state.hpp): joint
   // torques, and the root's [moment about its origin; force] as Bullet's base

@@ -165,19 +165,18 @@ struct TrackerSettings {
   std::vector<double> torque_limit_per_body;
   // In contact mode: the contact-aware controller or the paper's.
   ContactControl contact;
-  // While the character is hit (a push acting, and 0.5 s after) or not
-  // tracking, each joint's relative angular speed (and the root's angular
-  // speed) is held to this before
-  // every tick (rad/s; 0: off; BulletCharacter::clamp_joint_speeds, which
-  // never adds energy). A hard hit on a light body (a 137 N s push on a
-  // 0.5 kg hand) spins it at hundreds of rad/s, where Bullet's explicit
-  // step of the velocity terms grows without bound within a few ticks
-  // (measured: 290, 943, 7656, 3e5 rad/s). 300 rad/s is above every human
-  // joint (a pitcher's shoulder peaks near 160). Tracking unhit, the
-  // controller's own motion is left as it is, failures included (the
-  // contact-aware controller turns feet over at up to 640 rad/s:
-  // docs/reliability.md). PhysX's articulations default to 100.
-  double max_joint_speed_rad_s = 300.0;
+  // Every body's world angular speed is held to this before every tick
+  // (rad/s; 0: off; BulletCharacter::clamp_angular_speeds, which never adds
+  // energy). Bullet steps the velocity terms explicitly: a body turning a
+  // large part of a turn in one tick is past what the step can integrate,
+  // and its error grows without bound (measured: a hand hit by 137 N s went
+  // 290, 943, 7656, 3e5 rad/s; a free root's body thrown 170 m by a foot
+  // turned over at 1000 rad/s: docs/reliability.md). The default is a
+  // quarter turn per tick at 100 Hz (pi/2 / 0.01 s; Jolt's default is an
+  // eighth of a turn per 60 Hz step, 47 rad/s); it is above the fastest
+  // human segment (a pitcher's upper arm, ~130 rad/s), so no clip of ours
+  // reaches it while tracking (the paper's tables are unchanged by it).
+  double max_angular_speed_rad_s = 157.0;
 };
 
 // ---- Both, for a tracker that prepares its own motion ----

@@ -74,8 +74,8 @@ struct TrackerStatus {
   // impulse one of their rows applied in it (N m s).
   bool joint_limits_on = false;
   double joint_limit_impulse_nms = 0.0;
-  // Ticks where some joint's speed was held to TrackerSettings::max_joint_speed_rad_s.
-  long long joint_speed_clamped_ticks = 0;
+  // Ticks where some body's angular speed was held to TrackerSettings::max_angular_speed_rad_s.
+  long long angular_speed_clamped_ticks = 0;
 };
 
 class Tracker {

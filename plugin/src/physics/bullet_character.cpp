@@ -27,7 +27,7 @@ struct BulletCharacter::Scratch {
   btAlignedObjectArray<btScalar> r;
   btAlignedObjectArray<btVector3> v;
   btAlignedObjectArray<btMatrix3x3> m;
-  // clamp_joint_speeds: the state before and after, and its kinematics.
+  // clamp_angular_speeds: the state before and after, and its kinematics.
   State before, after;
   std::vector<BodyPose> poses;
   std::vector<BodyVelocity> velocities;
@@ -168,39 +168,48 @@ void BulletCharacter::write_velocities(const State& s) {
   }
 }
 
-int BulletCharacter::clamp_joint_speeds(double max_rad_s) {
-  // The root's angular velocity counts as a joint's (a whole body spinning
-  // at hundreds of rad/s diverges the same way); its linear one is left.
-  const btVector3 base_omega = body_->getBaseOmega();
-  double fastest = base_omega.length();
-  for (int link = 0; link < body_->getNumLinks(); ++link) {
-    const btScalar* w = body_->getJointVelMultiDof(link);
-    fastest = std::max(fastest, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]));
-  }
-  if (!(fastest > max_rad_s)) return 0;  // the common case; NaN is the guard's
+int BulletCharacter::clamp_angular_speeds(double max_rad_s) {
   Scratch& k = *scratch_;
   read_state(k.before);
-  k.after = k.before;
-  int clamped = 0;
-  for (int i = 0; i < model_.body_count(); ++i) {  // the root's block: its omega (state.hpp)
-    const auto o = static_cast<size_t>(Model::dof_offset(i));
-    const double speed = glm::length(Vec3(k.after.velocity[o], k.after.velocity[o + 1], k.after.velocity[o + 2]));
-    if (!(speed > max_rad_s)) continue;
-    for (size_t d = 0; d < 3; ++d) k.after.velocity[o + d] *= max_rad_s / speed;
-    ++clamped;
-  }
-  // Slowing one joint can speed a body up in the world (a forearm turning
-  // against its upper arm), so the kinetic energy is checked; when it would
-  // grow, every velocity is scaled by one factor instead (energy times its
-  // square, below one). One configuration: its poses once, the velocities twice.
   forward_kinematics(model_, k.before, k.poses);
-  auto energy_j = [&](const State& s) {
-    body_velocities(model_, s, k.poses, k.velocities);
+  body_velocities(model_, k.before, k.poses, k.velocities);
+  double fastest = 0.0;
+  for (const BodyVelocity& v : k.velocities) fastest = std::max(fastest, glm::length(v.omega_world));
+  if (!(fastest > max_rad_s)) return 0;  // the common case; NaN is the guard's
+  // Root to leaves (a parent is numbered before its children): a body's
+  // world angular velocity is its parent's, as already held, plus its
+  // joint's u; the joint's is scaled by the largest s in [0, 1] with
+  // |w_parent + s u| <= max (a root of a quadratic: |w_parent| <= max).
+  k.after = k.before;
+  const std::span<double> v(k.after.velocity);
+  int clamped = 0;
+  for (int i = 0; i < model_.body_count(); ++i) {
+    const auto o = static_cast<size_t>(Model::dof_offset(i));
+    const Vec3 omega_parent = i == 0 ? Vec3(0.0) : k.velocities[static_cast<size_t>(model_.parent(i))].omega_world;
+    // The root's block is its world omega; a joint's is in its child's frame (state.hpp).
+    const Vec3 u = i == 0 ? block3(v, 0) : k.poses[static_cast<size_t>(i)].world_from_body * block3(v, o);
+    double s = 1.0;
+    if (glm::length(omega_parent + u) > max_rad_s) {
+      const double uu = glm::dot(u, u), b = glm::dot(omega_parent, u);
+      const double c = glm::dot(omega_parent, omega_parent) - max_rad_s * max_rad_s;
+      s = std::clamp((-b + std::sqrt(std::max(0.0, b * b - uu * c))) / uu, 0.0, 1.0);
+      for (size_t d = 0; d < 3; ++d) v[o + d] *= s;
+      ++clamped;
+    }
+    k.velocities[static_cast<size_t>(i)].omega_world = omega_parent + s * u;
+  }
+  // Slowing a joint moves its descendants differently too (a hand turning
+  // against its forearm then turns faster in the world), so the kinetic
+  // energy is checked; when it would grow, every velocity is scaled by one factor
+  // instead (energy times its square, below one: every body's angular
+  // velocity scales by it too). One configuration: its poses once.
+  auto energy_j = [&](const State& state) {
+    body_velocities(model_, state, k.poses, k.velocities);
     return kinetic_energy_j(model_, k.poses, k.velocities);
   };
   if (energy_j(k.after) > energy_j(k.before)) {
     k.after = k.before;
-    for (double& v : k.after.velocity) v *= max_rad_s / fastest;
+    for (double& x : k.after.velocity) x *= max_rad_s / fastest;
   }
   // The velocities back (the positions as they were: read_state's are
   // normalised copies).

@@ -45,7 +45,6 @@ void Recovery::push(int body, const Vec3& impulse_world_ns, const Vec3& point_wo
 }
 
 void Recovery::reset(double now_s) {
-  hit_guard_left_s_ = 0.0;
   machine_ = RecoveryMachine{RecoveryState::tracking, now_s, -1.0};
   has_forced_ = false;
   pending_.clear();
@@ -81,9 +80,6 @@ void Recovery::apply_pushes(BulletCharacter& character, std::span<const BodyPose
   }
   pending_.resize(kept);
   push_duration_s_.resize(kept);
-  // The guard lasts while a push acts and hit_guard_s after (a hit limb's
-  // spin decays within a few ticks: measured, docs/reliability.md).
-  hit_guard_left_s_ = kept > 0 ? hit_guard_s : std::max(0.0, hit_guard_left_s_ - step_s);
 }
 
 void Recovery::observe(const TickInput& in, RecoveryEvents& e) {

@@ -44,11 +44,6 @@ class Recovery {
   // Whether the tracker's clip runs on (tracking); frozen at the interrupted frame otherwise.
   bool clip_runs() const { return machine_.state == RecoveryState::tracking; }
   const Anchor& anchor() const { return anchor_; }
-  // Whether the joint speed limit guards the character this tick: not
-  // tracking, or a push applied within the last hit_guard_s
-  // (TrackerSettings::max_joint_speed_rad_s).
-  bool guards_joint_speeds() const { return machine_.state != RecoveryState::tracking || hit_guard_left_s_ > 0.0; }
-  static constexpr double hit_guard_s = 0.5;
 
   // 1. Adds the pending pushes to the character for this step.
   void apply_pushes(BulletCharacter& character, std::span<const BodyPose> poses, double step_s);
@@ -96,7 +91,6 @@ class Recovery {
     bool counted;
   };
   std::vector<Push> pending_;
-  double hit_guard_left_s_ = 0.0;  // guards_joint_speeds()
   std::vector<double> push_duration_s_;
   std::vector<double> impulse_ns_;  // per body, this tick
   std::vector<ContactPoint> contacts_;

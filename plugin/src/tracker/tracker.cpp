@@ -159,8 +159,8 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
                                   " entries, expected none or one per body (" + std::to_string(bodies) + ")");
   };
   sized(s.torque_limit_per_body, "torque_limit_per_body");
-  if (!(s.max_joint_speed_rad_s >= 0.0 && std::isfinite(s.max_joint_speed_rad_s)))
-    throw std::invalid_argument("tracker: max_joint_speed_rad_s must be finite and >= 0 (0: off)");
+  if (!(s.max_angular_speed_rad_s >= 0.0 && std::isfinite(s.max_angular_speed_rad_s)))
+    throw std::invalid_argument("tracker: max_angular_speed_rad_s must be finite and >= 0 (0: off)");
   const ContactControl& c = s.contact;
   if (!(c.regularization > 0.0) || !(c.desired_contact_m >= 0.0) || !(c.still_m_s >= 0.0) ||
       !(c.max_sole_tilt_deg >= 0.0 && c.max_sole_tilt_deg < 90.0) || !(c.stance_rest_ticks >= 1.0) ||
@@ -393,9 +393,8 @@ void Tracker::hold_target(int frame) {
 
 void Tracker::pre_tick(double step_s) {
   ++status_.ticks;
-  if (settings_.max_joint_speed_rad_s > 0.0 && recovery_->guards_joint_speeds() &&
-      character_->clamp_joint_speeds(settings_.max_joint_speed_rad_s) > 0)
-    ++status_.joint_speed_clamped_ticks;
+  if (settings_.max_angular_speed_rad_s > 0.0 && character_->clamp_angular_speeds(settings_.max_angular_speed_rad_s) > 0)
+    ++status_.angular_speed_clamped_ticks;
   Scratch& w = *scratch_;
   const DesiredMotion& target = *target_;  // theta, or theta* (feed-forward compensation)
   const Trajectory& trajectory = target.trajectory();
