@@ -88,6 +88,18 @@ void BM_ContactTick(benchmark::State& st) {
 }
 BENCHMARK(BM_ContactTick)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Arg(4);
 
+// One contact-aware character's tick against the contact solver's
+// iterations (arg; Bullet's default 10, pybullet's 50, and the 100 the
+// contact-aware controller needs to stand reliably: docs/contact-control.md).
+void BM_ContactTickSolverIterations(benchmark::State& st) {
+  Crowd one(1, 0.0, true, false, true);
+  ContactSolverSettings solver = one.world.contact_solver();
+  solver.iterations = static_cast<int>(st.range(0));
+  one.world.set_contact_solver(solver);
+  one.measure(st);
+}
+BENCHMARK(BM_ContactTickSolverIterations)->Arg(10)->Arg(50)->Arg(100);
+
 // The contact-aware controller's distribution alone: eight points under two
 // feet (a flat sole touches at four), the standing wrench with a small moment.
 void BM_ContactDistribution(benchmark::State& st) {

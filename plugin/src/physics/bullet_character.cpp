@@ -31,11 +31,13 @@ struct BulletCharacter::Scratch {
   State before, after;
   std::vector<BodyPose> poses;
   std::vector<BodyVelocity> velocities;
+  std::vector<double> speed_bound;  // rad/s, per body
 };
 
 BulletCharacter::BulletCharacter(const Model& model) : model_(model), scratch_(std::make_unique<Scratch>()) {
   scratch_->poses.resize(static_cast<size_t>(model.body_count()));
   scratch_->velocities.resize(static_cast<size_t>(model.body_count()));
+  scratch_->speed_bound.resize(static_cast<size_t>(model.body_count()));
   const int links = model.body_count() - 1;
   const Body& root = model.body(0);
   body_ = std::make_unique<btMultiBody>(links, root.mass_kg, bt(root.inertia_com_kgm2), /*fixedBase=*/false,
@@ -169,7 +171,19 @@ void BulletCharacter::write_velocities(const State& s) {
 }
 
 int BulletCharacter::clamp_angular_speeds(double max_rad_s) {
+  // The common case first, without kinematics: a body turns no faster than
+  // its root's speed plus its joints' (the triangle inequality down the
+  // chain; a parent is numbered before its children).
   Scratch& k = *scratch_;
+  std::vector<double>& bound = k.speed_bound;
+  bound[0] = body_->getBaseOmega().length();
+  double fastest_bound = bound[0];
+  for (int i = 1; i < model_.body_count(); ++i) {
+    const btScalar* w = body_->getJointVelMultiDof(i - 1);
+    bound[static_cast<size_t>(i)] = bound[static_cast<size_t>(model_.parent(i))] + std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    fastest_bound = std::max(fastest_bound, bound[static_cast<size_t>(i)]);
+  }
+  if (!(fastest_bound > max_rad_s)) return 0;  // NaN is the guard's
   read_state(k.before);
   forward_kinematics(model_, k.before, k.poses);
   body_velocities(model_, k.before, k.poses, k.velocities);

@@ -139,7 +139,7 @@ Rig build_rig(const RigScene& scene, const RigOptions& o) {
   const Following f = following(bind, rotation_joint);
 
   const std::vector<MeshSkin> skins = mesh_skins(scene, sk);
-  const std::vector<SceneSample> samples = skin_samples(scene, sk, skins);
+  const std::vector<SceneSample> samples = skin_samples(scene, skins);
   if (samples.empty()) fail(source, "no mesh is attached to the skeleton: nothing to fit a body to");
   resolve_mesh_tips(map, bind, samples, f);
 
@@ -180,7 +180,7 @@ Rig build_rig(const RigScene& scene, const RigOptions& o) {
     b.rest_world.origin_world_m = Vec3(world_from_scene * glm::dvec4(sk.bind_origin[j], 1.0));
     rig.bones.push_back(std::move(b));
   }
-  rig.meshes = render_meshes(scene, sk, skins, world_from_scene);
+  rig.meshes = render_meshes(scene, skins, world_from_scene);
 
   // The animations, and every bone's motion relative to its parent.
   auto anims = std::make_shared<RigAnimations>();

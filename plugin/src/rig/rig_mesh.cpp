@@ -79,7 +79,7 @@ std::vector<MeshSkin> mesh_skins(const RigScene& scene, const RigSkeletonData& s
   return skins;
 }
 
-std::vector<SceneSample> skin_samples(const RigScene& scene, const RigSkeletonData& sk, const std::vector<MeshSkin>& skins) {
+std::vector<SceneSample> skin_samples(const RigScene& scene, const std::vector<MeshSkin>& skins) {
   std::vector<SceneSample> all;
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     if (!skins[m].used) continue;
@@ -117,7 +117,7 @@ std::vector<SceneSample> skin_samples(const RigScene& scene, const RigSkeletonDa
   return out;
 }
 
-std::vector<RigMesh> render_meshes(const RigScene& scene, const RigSkeletonData& sk, const std::vector<MeshSkin>& skins,
+std::vector<RigMesh> render_meshes(const RigScene& scene, const std::vector<MeshSkin>& skins,
                                    const Mat4& world_from_scene) {
   std::vector<RigMesh> out;
   for (size_t m = 0; m < scene.meshes.size(); ++m) {

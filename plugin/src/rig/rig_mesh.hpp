@@ -38,12 +38,11 @@ struct SceneSample {
   double area = 0;
   std::vector<std::pair<int, double>> weights;  // (joint, weight)
 };
-std::vector<SceneSample> skin_samples(const RigScene& scene, const RigSkeletonData& skeleton,
-                                      const std::vector<MeshSkin>& skins);
+std::vector<SceneSample> skin_samples(const RigScene& scene, const std::vector<MeshSkin>& skins);
 
 // The used meshes for drawing: bind pose in the world, four weights a vertex.
 // `world_from_scene` maps the file's scene to pdtrack's world.
-std::vector<RigMesh> render_meshes(const RigScene& scene, const RigSkeletonData& skeleton,
-                                   const std::vector<MeshSkin>& skins, const Mat4& world_from_scene);
+std::vector<RigMesh> render_meshes(const RigScene& scene, const std::vector<MeshSkin>& skins,
+                                   const Mat4& world_from_scene);
 
 }  // namespace pdtrack
