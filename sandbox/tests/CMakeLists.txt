@@ -69,6 +69,33 @@ set_tests_properties(sandbox_control_no_ghost PROPERTIES FIXTURES_REQUIRED contr
 set_tests_properties(sandbox_control_no_red_run PROPERTIES FIXTURES_SETUP control_no_red TIMEOUT 120)
 set_tests_properties(sandbox_control_no_red PROPERTIES FIXTURES_REQUIRED control_no_red)
 
+# Mesa's llvmpipe (22.3) can free a fence while its last rasterizer thread
+# is still signalling it, a heap corruption that crashed these tests now and
+# then on a loaded machine (preempted_fence_signal.cpp); run_sandbox.sh
+# therefore runs llvmpipe without rasterizer threads (LP_NUM_THREADS=0).
+# This test runs the sandbox under an LD_PRELOAD library that sleeps each
+# rasterizer thread 0-8 ms inside the fence's broadcast (the preemption) and
+# aborts on the use after free that follows, and checks that no rasterizer
+# thread ran (the library's count of delayed broadcasts is 0). With
+# rasterizer threads the abort is likely but not certain (measured: a 640x360
+# run of 60 frames aborts 4 times in 10, of 120 frames 3 in 4; three runs of
+# 200 frames failed 5 times in 5 at 14:31 and 0 in 3 at 14:59 on a quieter
+# machine): the count makes the test fail every time then.
+# Not under the sanitizers (ASan's runtime must come first in the process
+# and refuses an LD_PRELOAD).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT PDTRACK_SANITIZE)
+  add_library(pdtrack_preempted_fence MODULE preempted_fence_signal.cpp)
+  target_compile_options(pdtrack_preempted_fence PRIVATE -Wall -Wextra)
+  target_link_libraries(pdtrack_preempted_fence PRIVATE ${CMAKE_DL_LIBS})
+  add_test(NAME sandbox_preempted_fence_signal
+    COMMAND ${_run} preempted_fence --frames 200 ${_window} --method world --scale 1.1 --hide-panel --isolated
+            --screenshot ${_work}/preempted_fence.png
+            --expect-status "grep -q ^preempted-fence:.loaded @LOG@"
+            --expect-status "grep -q ^preempted-fence:.0.rasterizer-thread.broadcasts.delayed @LOG@")
+  set_tests_properties(sandbox_preempted_fence_signal PROPERTIES
+    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:pdtrack_preempted_fence>" RESOURCE_LOCK xvfb TIMEOUT 180)
+endif()
+
 foreach(other local world)
   add_test(NAME sandbox_screenshots_differ_lincomp_${other}
     COMMAND ${_check} differ ${_work}/screenshot_lincomp.png ${_work}/screenshot_${other}.png 200)

@@ -7,6 +7,14 @@
 #       [--alongside "COMMAND ..."]              run (eval) in the same X display while the sandbox runs
 #                                                (e.g. pdtrack-xdnd-drop); it must succeed too
 set -euo pipefail
+# llvmpipe rasterizes in the sandbox's own thread, with no rasterizer
+# threads: Mesa 22.3's llvmpipe (Debian bookworm) can free a fence while its
+# last rasterizer thread, preempted on a loaded machine, is still signalling
+# it, and the late unlock corrupts the heap (an intermittent SIGSEGV in
+# malloc; preempted_fence_signal.cpp says how, test
+# sandbox_preempted_fence_signal shows it). The pictures are bit-identical
+# either way (measured).
+export LP_NUM_THREADS=0
 sandbox=$1 work=$2 name=$3
 shift 3
 mkdir -p "$work"

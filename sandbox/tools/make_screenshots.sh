@@ -22,7 +22,8 @@ rig="${3:-${PDTRACK_ASSIMP_MODELS:-/usr/share/assimp/models}/X/BCN_Epileptic.X}"
 frame=70  # 0.70 s into the DeepMimic kick: the leg extended
 images="$root/docs/images"
 mkdir -p "$images"
-sandbox() { xvfb-run -a -s "-screen 0 1280x720x24" "$build/bin/pdtrack-sandbox" --scale 1.1 "$@" "$clip"; }
+# LP_NUM_THREADS=0: Mesa 22.3's llvmpipe threads can corrupt the heap (tools/README-xvfb.md).
+sandbox() { LP_NUM_THREADS=0 xvfb-run -a -s "-screen 0 1280x720x24" "$build/bin/pdtrack-sandbox" --scale 1.1 "$@" "$clip"; }
 feet_camera=106:10:2.4:0.5  # yaw, pitch (degrees), distance, height of the point looked at (m)
 for method in local world lincomp ffcomp; do
   sandbox --frames "$frame" --width 800 --height 450 --method "$method" --isolated --hide-panel \
@@ -40,5 +41,5 @@ sandbox --frames "$frame" --width 1024 --height 576 --method lincomp --isolated 
 sandbox --frames 45 --width 1280 --height 720 --contacts --contacts-tab --screenshot-ui \
   --drags "835:290-985:290@30" --screenshot "$images/sandbox_throw.png"
 # The rig, at its own size (not the x1.1 of the pictures above).
-xvfb-run -a -s "-screen 0 1280x720x24" "$build/bin/pdtrack-sandbox" --frames 40 --width 800 --height 450 --hide-panel \
+LP_NUM_THREADS=0 xvfb-run -a -s "-screen 0 1280x720x24" "$build/bin/pdtrack-sandbox" --frames 40 --width 800 --height 450 --hide-panel \
   --screenshot "$images/sandbox_rig.png" "$rig"
