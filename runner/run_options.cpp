@@ -52,7 +52,7 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   sub.add_flag("--solver-warm-start,!--no-solver-warm-start", o.solver_warm_start,
-               "Contact mode: multibody contacts start from the last step's impulses (docs/contacts.md)");
+               "Contact mode: multibody contacts start from the last step's impulses (docs/contact-control.md)");
 }
 
 double parse_number(const std::string& text, const std::string& option) {

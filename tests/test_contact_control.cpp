@@ -241,7 +241,7 @@ TEST(ContactAware, TheGroundCarriesAStandingCharacterNotTheRoot) {
               100 * unaware);
   // Measured 0.013%: the ground carries all but 0.1 N. With Bullet's 10
   // iterations a foot turns over at its landing (tick 6) and the outcome is
-  // chance (2% to 56% by clip length: StandingOnClipsOfEveryLength...,
+  // chance (0.07% to 49% by clip length: StandingOnClipsOfEveryLength,
   // docs/contact-control.md). Planned at the sole's corners or through the
   // ankles, with backward-difference velocities, or with Bullet's one point
   // per step, it was 40-85%.
@@ -344,13 +344,13 @@ TEST(ContactAware, AMinuteOfStandingInjectsNoEnergy) {
 
 // Standing still on clips of different lengths (the same frames; only the
 // floor fit's sums differ, in their last bits). With Bullet's 10 solver
-// iterations it is chance (docs/contact-control.md, "Standing, clip by
-// clip"): several lengths end with a foot turned over (its sole past 45
-// degrees) at the landing (tick 6) or later, the root then carrying 2 to
-// 85% of the body weight; what holds there is no divergence event and no
-// planned force that pulls. With the solver converged (50 iterations) every
-// length stands on flat feet with the root carrying almost nothing
-// (measured 0.013-0.020% on each). PDTRACK_CONTACT_VERBOSE=1 prints each run
+// iterations it is chance (docs/contact-control.md, "Standing: the contact
+// solver"): on every length a foot passes 45 degrees at the landing (tick 6
+// or 8), on one it ends turned over, the root carrying 0.07 to 49% of the
+// body weight; what holds there is no divergence event and no planned force
+// that pulls. With the solver converged (100 iterations) every length
+// stands on flat feet with the root carrying almost nothing (measured
+// 0.013-0.020% on each). PDTRACK_CONTACT_VERBOSE=1 prints each run
 // (the docs' table).
 TEST(ContactAware, StandingOnClipsOfEveryLength) {
   for (const int iterations : {ContactSolverSettings{}.iterations, converged().iterations}) {

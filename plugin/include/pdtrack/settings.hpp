@@ -174,8 +174,9 @@ struct TrackerSettings {
   // turned over at 1000 rad/s: docs/reliability.md). The default is a
   // quarter turn per tick at 100 Hz (pi/2 / 0.01 s; Jolt's default is an
   // eighth of a turn per 60 Hz step, 47 rad/s); it is above the fastest
-  // human segment (a pitcher's upper arm, ~130 rad/s), so no clip of ours
-  // reaches it while tracking (the paper's tables are unchanged by it).
+  // human segment (a pitcher's upper arm, ~130 rad/s): under the paper's
+  // controller no clip of ours reaches it (its tables are unchanged by it);
+  // the contact-aware controller's feet do where they turn over.
   double max_angular_speed_rad_s = 157.0;
 };
 

@@ -189,7 +189,8 @@ int BulletCharacter::clamp_angular_speeds(double max_rad_s) {
   body_velocities(model_, k.before, k.poses, k.velocities);
   double fastest = 0.0;
   for (const BodyVelocity& v : k.velocities) fastest = std::max(fastest, glm::length(v.omega_world));
-  if (!(fastest > max_rad_s)) return 0;  // the common case; NaN is the guard's
+  if (!(fastest > max_rad_s)) return 0;  // the bound was loose: no body past the limit
+  const double energy_before_j = kinetic_energy_j(model_, k.poses, k.velocities);
   // Root to leaves (a parent is numbered before its children): a body's
   // world angular velocity is its parent's, as already held, plus its
   // joint's u; the joint's is scaled by the largest s in [0, 1] with
@@ -217,11 +218,8 @@ int BulletCharacter::clamp_angular_speeds(double max_rad_s) {
   // energy is checked; when it would grow, every velocity is scaled by one factor
   // instead (energy times its square, below one: every body's angular
   // velocity scales by it too). One configuration: its poses once.
-  auto energy_j = [&](const State& state) {
-    body_velocities(model_, state, k.poses, k.velocities);
-    return kinetic_energy_j(model_, k.poses, k.velocities);
-  };
-  if (energy_j(k.after) > energy_j(k.before)) {
+  body_velocities(model_, k.after, k.poses, k.velocities);
+  if (kinetic_energy_j(model_, k.poses, k.velocities) > energy_before_j) {
     k.after = k.before;
     for (double& x : k.after.velocity) x *= max_rad_s / fastest;
   }
