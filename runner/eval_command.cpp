@@ -28,6 +28,7 @@ struct Evaluated {
   double wall_s = 0;
   long long steps = 0;
   int divergence_events = 0;
+  long long angular_speed_clamped_ticks = 0;
 };
 
 Evaluated evaluate_timed(const std::vector<Clip>& clips, const EvaluationConfig& c, const char* label) {
@@ -41,14 +42,17 @@ Evaluated evaluate_timed(const std::vector<Clip>& clips, const EvaluationConfig&
   for (const Run& r : e.runs) {
     e.steps += r.steps;
     e.divergence_events += r.divergence_events;
+    e.angular_speed_clamped_ticks += r.angular_speed_clamped_ticks;
   }
   e.aggregates = aggregate(e.runs, c);
   return e;
 }
 
 void print_timing(const Evaluated& e, int threads) {
-  std::printf("Timing: %lld steps in %.2f s wall (%.0f steps/s, %d threads); divergence events: %d\n", e.steps,
-              e.wall_s, e.steps / e.wall_s, threads, e.divergence_events);
+  std::printf(
+      "Timing: %lld steps in %.2f s wall (%.0f steps/s, %d threads); divergence events: %d; ticks at the angular "
+      "speed limit: %lld\n",
+      e.steps, e.wall_s, e.steps / e.wall_s, threads, e.divergence_events, e.angular_speed_clamped_ticks);
 }
 
 void write_error_files(const Options& o, const std::vector<Clip>& clips, const Evaluated& e, const char* suffix) {

@@ -60,6 +60,7 @@ Run simulate(const std::shared_ptr<const TrackedMotion>& motion, size_t clip_ind
       }
   }
   run.divergence_events = tracker.status().divergence_events;
+  run.angular_speed_clamped_ticks = tracker.status().angular_speed_clamped_ticks;
   if (contact) run.contact = contact->totals();
   return run;
 }

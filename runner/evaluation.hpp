@@ -43,6 +43,7 @@ struct Run {
   int steps = 0;
   TrackingStats stats;
   int divergence_events = 0;
+  long long angular_speed_clamped_ticks = 0;  // TrackerStatus's: ticks the angular speed limit acted
   MaxLocation max_angular_at, max_linear_at;  // over all bodies
   ContactTotals contact;                      // contact mode only (ticks == 0 in isolation)
   // steps x body_count, step-major (kept when EvaluationConfig::keep_errors).

@@ -245,7 +245,8 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"contact", c.motion.contact.enabled},
           {"contact_aware", c.settings.contact.aware},
           {"solver_iterations", c.solver.iterations},
-          {"solver_warm_start", c.solver.warm_start}};
+          {"solver_warm_start", c.solver.warm_start},
+          {"max_angular_speed_rad_s", c.settings.max_angular_speed_rad_s}};
 }
 
 nlohmann::json stats_json(const ErrorStats& s) {

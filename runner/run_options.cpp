@@ -53,6 +53,10 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
       ->capture_default_str();
   sub.add_flag("--solver-warm-start,!--no-solver-warm-start", o.solver_warm_start,
                "Contact mode: multibody contacts start from the last step's impulses (docs/contact-control.md)");
+  sub.add_option("--max-angular-speed", o.max_angular_speed_rad_s,
+                 "Every body's world angular speed held to this before each tick (rad/s; 0: off; docs/reliability.md)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
 }
 
 double parse_number(const std::string& text, const std::string& option) {
@@ -95,6 +99,7 @@ EvaluationConfig evaluation_config(const RunOptions& o) {
   c.threads = o.threads > 0 ? o.threads : default_thread_count();
   c.solver.iterations = o.solver_iterations;
   c.solver.warm_start = o.solver_warm_start;
+  c.settings.max_angular_speed_rad_s = o.max_angular_speed_rad_s;
   input_options(o);  // the trim too is checked before any clip is loaded
   return c;
 }

@@ -28,6 +28,7 @@ struct RunOptions {
   int threads = 0;  // 0: every core (default_thread_count)
   int solver_iterations = ContactSolverSettings{}.iterations;  // Bullet's contact solver (pdtrack/physics_world.hpp)
   bool solver_warm_start = ContactSolverSettings{}.warm_start;
+  double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s;  // 0: off (docs/reliability.md)
 };
 
 // Registers the block on `command`, with `options`' current values as the

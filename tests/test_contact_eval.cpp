@@ -34,6 +34,40 @@ std::vector<int> divergence_counts(const std::string& out) {
   return counts;
 }
 
+// The ticks at the angular speed limit of the "Timing:" lines, in order.
+std::vector<long long> clamped_counts(const std::string& out) {
+  std::vector<long long> counts;
+  const std::regex line("ticks at the angular speed limit: ([0-9]+)");
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), line); it != std::sregex_iterator(); ++it)
+    counts.push_back(std::stoll((*it)[1]));
+  return counts;
+}
+
+// --max-angular-speed reaches every run's tracker and the JSON: CMU 88_06
+// (a dance) turns a body faster than 30 rad/s (measured: 21 ticks isolated,
+// 27 in contact mode) and never reaches the default 157.
+TEST(ContactEval, TheAngularSpeedLimitOptionReachesTheTrackers) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_max_angular.json";
+  const std::string clip = (test::shared_dir() / "mocap/cmu/88_06.bvh").string();
+  for (const double limit : {157.0, 30.0}) {
+    int status = 0;
+    const std::string out = run_cli("eval " + clip + " --contact --methods local --scales 1.0 --max-angular-speed " +
+                                        std::to_string(limit) + " --force --json " + json.string() + " 2>&1",
+                                    status);
+    ASSERT_EQ(status, 0) << out;
+    const std::vector<long long> counts = clamped_counts(out);
+    ASSERT_EQ(counts.size(), 2u) << out;
+    for (const long long n : counts) {
+      if (limit == 157.0) EXPECT_EQ(n, 0) << out;
+      else EXPECT_GT(n, 10) << out;
+    }
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["contact_mode"]["config"]["max_angular_speed_rad_s"].get<double>(), limit);
+  }
+}
+
 TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_all.json";

@@ -321,7 +321,8 @@ TEST(JointLimits, AreOffWhileTracking) {
 // (bench/bench_recovery.cpp's dead case, where the guard once caught a
 // forearm at 2.6e4 rad/s at tick 71).
 TrackerStatus lie_dead(bool limits, double seconds, Ground::Shape shape = Ground::Shape::plane,
-                       double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s) {
+                       double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s,
+                       double ragdoll_angular_speed_rad_s = RecoverySettings{}.max_angular_speed_rad_s) {
   RetargetedMotion motion = load_motion(default_motion_file());
   motion.frames.resize(static_cast<size_t>(std::lround((seconds + 1.0) * 100.0)), motion.frames.front());
   for (State& f : motion.frames) f = motion.frames.front();
@@ -335,6 +336,7 @@ TrackerStatus lie_dead(bool limits, double seconds, Ground::Shape shape = Ground
   s.loop = true;
   s.recovery.joint_limits = limits;
   s.max_angular_speed_rad_s = max_angular_speed_rad_s;
+  s.recovery.max_angular_speed_rad_s = ragdoll_angular_speed_rad_s;
   Tracker tracker(world, prepared, s);
   tracker.force_state(RecoveryState::dead);
   const int ticks = static_cast<int>(std::lround(seconds * 100.0));
@@ -360,11 +362,15 @@ TEST(DeadState, LiesForSecondsWithoutDivergence) {
     const TrackerStatus s = lie_dead(true, 5.0, shape);
     EXPECT_EQ(s.divergence_events, 0) << "box " << (shape == Ground::Shape::box) << ": " << s.last_event;
   }
-  // The bench's divergence, reproduced without the limits and without the
-  // joint speed limit (either holds it now: with the speed limit alone, 0).
-  const TrackerStatus without = lie_dead(false, 1.0, Ground::Shape::box, 0.0);
+  // The bench's divergence, reproduced without the joint limits and without
+  // either angular speed limit (the tracking one and the ragdoll one); each
+  // of the three holds it now: with the speed limits alone, 0; with the
+  // tracking limit alone (157 rad/s), 0 too.
+  const TrackerStatus without = lie_dead(false, 1.0, Ground::Shape::box, 0.0, 0.0);
   EXPECT_GT(without.divergence_events, 0);
   EXPECT_EQ(lie_dead(false, 1.0, Ground::Shape::box).divergence_events, 0);
+  EXPECT_EQ(lie_dead(false, 1.0, Ground::Shape::box, TrackerSettings{}.max_angular_speed_rad_s, 0.0).divergence_events, 0);
+  EXPECT_EQ(lie_dead(false, 1.0, Ground::Shape::box, 0.0).divergence_events, 0);
 }
 
 }  // namespace

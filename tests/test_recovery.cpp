@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/strength.hpp"
+#include "dynamics/energy.hpp"
 #include "dynamics/kinematics.hpp"
 #include "dynamics/mass_matrix.hpp"
 #include "dynamics/rnea.hpp"
@@ -429,6 +430,105 @@ bool have_getup_clips() {
       GTEST_SKIP() << "../shared/mocap/deepmimic-extra/humanoid3d_getup_face{down,up}.txt are absent "          \
                       "(tools/fetch_deepmimic.sh fetches them)";                                                \
   } while (0)
+
+// The push study's worst throw (docs/results.md, "Push recovery"): the walk
+// (CMU 02_01, its first 6 s from 0.1 s) under World Space and a limited
+// root, 187 N s for 0.1 s at the right forearm's centre of mass at 1.09 s.
+// Unpinned, the root free, the body tumbles faster than the 100 Hz step
+// integrates, and at the tracking limit (157 rad/s) it gained 86 kJ from the
+// push's ~2 kJ and ended 33 m away (the same run at 200 and 400 Hz peaks at
+// 2.3 and 2.4 kJ). Held to RecoverySettings::max_angular_speed_rad_s off
+// tracking it stays near the push's own energy and gets back up.
+struct ThrowRun {
+  double peak_kinetic_j = 0.0, worst_distance_m = 0.0;
+  long long clamped_ticks = 0;
+  RecoveryState final_state = RecoveryState::tracking;
+  int divergence_events = 0;
+};
+
+ThrowRun the_worst_throw(double off_tracking_limit_rad_s) {
+  MotionOptions mo;
+  mo.start_s = 0.1;  // the runner's BVH default
+  RetargetedMotion motion = load_motion(test::shared_dir() / "mocap/cmu/02_01.bvh", mo);
+  if (motion.frames.size() > 601) motion.frames.resize(601);  // the study's first 6 s
+  auto prepared = prepare_motion(motion, contact_options());
+  PhysicsWorld world;
+  world.set_ground(ground_on(prepared->floor()));
+  TrackerSettings settings;
+  settings.error.method = ErrorMethod::world;
+  settings.root = limited();
+  settings.muscles.blend_weight = 0.0;  // read_display_poses: the desired poses followed
+  settings.recovery.max_angular_speed_rad_s = off_tracking_limit_rad_s;
+  Tracker tracker(world, prepared, settings);
+  tracker.set_getup_clips(getup_clip("humanoid3d_getup_facedown.txt"), getup_clip("humanoid3d_getup_faceup.txt"));
+  const Model& model = tracker.simulated_model();
+  std::vector<BodyPose> poses(18), desired(18);
+  std::vector<BodyVelocity> velocities(18);
+  State state;
+  ThrowRun out;
+  for (int k = 0; k < 900; ++k) {
+    if (k == 109) {
+      tracker.read_poses(poses);
+      const Vec3 point = world_point(poses[right_forearm], model.body(right_forearm).com_m);
+      tracker.push(right_forearm, 187.0 * Vec3(-0.7106, 0.7036, 0.0), point, 0.1);
+    }
+    world.step();
+    tracker.character().read_state(state);
+    tracker.read_poses(poses);
+    tracker.read_display_poses(desired);
+    body_velocities(model, state, poses, velocities);
+    out.peak_kinetic_j = std::max(out.peak_kinetic_j, kinetic_energy_j(model, poses, velocities));
+    for (size_t b = 0; b < 18; ++b)
+      out.worst_distance_m = std::max(out.worst_distance_m, glm::length(desired[b].origin_world_m - poses[b].origin_world_m));
+  }
+  out.clamped_ticks = tracker.status().angular_speed_clamped_ticks;
+  out.final_state = tracker.state();
+  out.divergence_events = tracker.status().divergence_events;
+  return out;
+}
+
+TEST(Recovery, AKnockedDownBodyIsHeldToTheRagdollSpinAndNeverThrown) {
+  PDTRACK_REQUIRE_SHARED();
+  REQUIRE_GETUP_CLIPS();
+  const ThrowRun held = the_worst_throw(RecoverySettings{}.max_angular_speed_rad_s);
+  const ThrowRun tracking_limit_only = the_worst_throw(0.0);
+  if (verbose())
+    std::printf("held: %.0f J, %.2f m, %lld clamped ticks, final %s; tracking limit only: %.0f J, %.1f m\n",
+                held.peak_kinetic_j, held.worst_distance_m, held.clamped_ticks, to_string(held.final_state),
+                tracking_limit_only.peak_kinetic_j, tracking_limit_only.worst_distance_m);
+  EXPECT_LT(held.peak_kinetic_j, 3500.0);  // measured 1870 J; at 200-400 Hz 2.3-2.4 kJ
+  EXPECT_LT(held.worst_distance_m, 5.0);   // measured 2.67 m (fallen while the clip walks on)
+  EXPECT_GT(held.clamped_ticks, 0);
+  EXPECT_EQ(held.final_state, RecoveryState::tracking);  // got up and back into the walk
+  EXPECT_EQ(held.divergence_events, 0);
+  EXPECT_GT(tracking_limit_only.peak_kinetic_j, 20000.0);  // measured 86 kJ
+  EXPECT_GT(tracking_limit_only.worst_distance_m, 10.0);   // measured 21 m
+}
+
+// The lower limit is the knocked-down body's only: while tracking, the
+// tracked clip keeps TrackerSettings::max_angular_speed_rad_s (the paper's
+// tables are unchanged by the ragdoll's), off tracking the lower one holds.
+TEST(Recovery, TheRagdollSpinLimitHoldsOffTrackingOnly) {
+  for (const RecoveryState state : {RecoveryState::tracking, RecoveryState::unpinned, RecoveryState::dead}) {
+    auto prepared = prepare_motion(test::still_motion(2.0), contact_options());
+    PhysicsWorld world;
+    world.set_ground(ground_on(prepared->floor()));
+    Tracker tracker(world, prepared, TrackerSettings{});
+    if (state != RecoveryState::tracking) tracker.force_state(state);
+    world.step();  // the forced state is entered on this tick
+    ASSERT_EQ(tracker.state(), state);
+    const long long before = tracker.status().angular_speed_clamped_ticks;
+    State s;
+    tracker.character().read_state(s);
+    // The left hand spun at 100 rad/s about its wrist: between the two limits.
+    const size_t wrist = static_cast<size_t>(Model::dof_offset(left_hand));
+    s.velocity[wrist + 2] = 100.0;
+    tracker.character().set_state(s);
+    world.step();
+    EXPECT_EQ(tracker.status().angular_speed_clamped_ticks - before, state == RecoveryState::tracking ? 0 : 1)
+        << to_string(state);
+  }
+}
 
 void expect_knocked_down_and_back(const Timeline& t, double within_s) {
   const int unpinned = t.first_tick(RecoveryState::unpinned);

@@ -105,6 +105,16 @@ struct RecoverySettings {
   // character is unpinned, recovering or dead. Never while tracking: the
   // tracked clip is followed exactly as without them.
   bool joint_limits = true;
+  // Unpinned, recovering or dead, every body's world angular speed is held
+  // to this instead of TrackerSettings::max_angular_speed_rad_s when lower
+  // (rad/s; 0: the tracking limit alone). A knocked-down body spinning
+  // faster than the 100 Hz step integrates gains energy without bound
+  // (measured, docs/reliability.md: a 187 N s hit on a forearm under a
+  // limited root, 33 m throws, 86 kJ from ~2.3 kJ; the same run at 200 or
+  // 400 Hz peaks at 2.3-2.4 kJ). Nothing the character does off tracking
+  // needs more: Jolt's default for its bodies, ragdolls included (an eighth
+  // of a turn per 60 Hz step, 0.25 pi x 60).
+  double max_angular_speed_rad_s = 47.1;
 };
 
 // One state change, as the callback and TrackerStatus see it.

@@ -184,6 +184,7 @@ class Tracker {
  private:
   struct Scratch;
   void pre_tick(double step_s);
+  double angular_speed_limit_rad_s() const;  // the tracking limit, or the lower one off tracking
   void report(const std::string& what, const char* recovery);
   void hold_target(int frame);
   void place(const State& state);

@@ -177,7 +177,7 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
     throw std::invalid_argument("tracker: the root's budgets must be >= 0");
   const RecoverySettings& r = s.recovery;
   for (double x : {r.unpin_speed_m_s, r.drift_m, r.drift_rad, r.rest_speed_m_s, r.rest_hold_s, r.unpinned_max_s,
-                   r.lying_tilt_rad, r.ramp_s, r.blend_s, r.lift_s, r.dead_damping_per_s})
+                   r.lying_tilt_rad, r.ramp_s, r.blend_s, r.lift_s, r.dead_damping_per_s, r.max_angular_speed_rad_s})
     if (!(x >= 0.0) || !std::isfinite(x))
       throw std::invalid_argument("tracker: the recovery's thresholds and times must be finite and >= 0");
   if (!(r.unpinned_strength >= 0.0 && r.unpinned_strength <= 1.0 && r.hit_strength >= 0.0 && r.hit_strength <= 1.0))
@@ -391,9 +391,17 @@ void Tracker::hold_target(int frame) {
   held_frame_ = frame;
 }
 
+double Tracker::angular_speed_limit_rad_s() const {
+  const double tracking_rad_s = settings_.max_angular_speed_rad_s;  // 0: off
+  const double off_tracking_rad_s = settings_.recovery.max_angular_speed_rad_s;
+  if (recovery_->state() == RecoveryState::tracking || off_tracking_rad_s <= 0.0) return tracking_rad_s;
+  return tracking_rad_s > 0.0 ? std::min(tracking_rad_s, off_tracking_rad_s) : off_tracking_rad_s;
+}
+
 void Tracker::pre_tick(double step_s) {
   ++status_.ticks;
-  if (settings_.max_angular_speed_rad_s > 0.0 && character_->clamp_angular_speeds(settings_.max_angular_speed_rad_s) > 0)
+  const double max_angular_speed_rad_s = angular_speed_limit_rad_s();
+  if (max_angular_speed_rad_s > 0.0 && character_->clamp_angular_speeds(max_angular_speed_rad_s) > 0)
     ++status_.angular_speed_clamped_ticks;
   Scratch& w = *scratch_;
   const DesiredMotion& target = *target_;  // theta, or theta* (feed-forward compensation)
