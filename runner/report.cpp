@@ -246,7 +246,8 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"contact_aware", c.settings.contact.aware},
           {"solver_iterations", c.solver.iterations},
           {"solver_warm_start", c.solver.warm_start},
-          {"max_angular_speed_rad_s", c.settings.max_angular_speed_rad_s}};
+          {"max_angular_speed_rad_s", c.settings.max_angular_speed_rad_s},
+          {"max_sole_tilt_deg", c.settings.contact.max_sole_tilt_deg}};
 }
 
 nlohmann::json stats_json(const ErrorStats& s) {

@@ -57,6 +57,11 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
                  "Every body's world angular speed held to this before each tick (rad/s; 0: off; docs/reliability.md)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
+  sub.add_option("--max-sole-tilt", o.max_sole_tilt_deg,
+                 "Contact-aware: a foot is planned while its sole is within this of the ground's plane (deg; "
+                 "docs/contact-control.md)")
+      ->check(CLI::Range(0.0, 89.9))
+      ->capture_default_str();
 }
 
 double parse_number(const std::string& text, const std::string& option) {
@@ -100,6 +105,7 @@ EvaluationConfig evaluation_config(const RunOptions& o) {
   c.solver.iterations = o.solver_iterations;
   c.solver.warm_start = o.solver_warm_start;
   c.settings.max_angular_speed_rad_s = o.max_angular_speed_rad_s;
+  c.settings.contact.max_sole_tilt_deg = o.max_sole_tilt_deg;
   input_options(o);  // the trim too is checked before any clip is loaded
   return c;
 }

@@ -29,6 +29,7 @@ struct RunOptions {
   int solver_iterations = ContactSolverSettings{}.iterations;  // Bullet's contact solver (pdtrack/physics_world.hpp)
   bool solver_warm_start = ContactSolverSettings{}.warm_start;
   double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s;  // 0: off (docs/reliability.md)
+  double max_sole_tilt_deg = ContactControl{}.max_sole_tilt_deg;  // the contact-aware plan's flat-sole rule
 };
 
 // Registers the block on `command`, with `options`' current values as the

@@ -68,6 +68,37 @@ TEST(ContactEval, TheAngularSpeedLimitOptionReachesTheTrackers) {
   }
 }
 
+// --max-sole-tilt reaches the contact-aware plan: on the walk (CMU 02_01,
+// low-passed, the solver converged) a sole planned while within 15 deg of
+// the ground rather than 5 is planned on more ticks under every method
+// (measured: Local 139 -> 201 of 275, World 115 -> 129, Linear
+// Compensation 112 -> 130; docs/contact-control.md, "The flat-sole rule").
+TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
+  PDTRACK_REQUIRE_SHARED();
+  const std::string clip = (test::shared_dir() / "mocap/cmu/02_01.bvh").string();
+  std::vector<long long> planned[2];
+  int i = 0;
+  for (const double tilt_deg : {5.0, 15.0}) {
+    const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_sole_tilt.json";
+    int status = 0;
+    const std::string out = run_cli("eval " + clip +
+                                        " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 "
+                                        "--solver-iterations 100 --max-sole-tilt " +
+                                        std::to_string(tilt_deg) + " --force --json " + json.string() + " 2>&1",
+                                    status);
+    ASSERT_EQ(status, 0) << out;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["contact_aware"]["config"]["max_sole_tilt_deg"].get<double>(), tilt_deg);
+    for (const auto& r : j["contact_aware"]["results"]) planned[i].push_back(r["contact"]["planned_ticks"].get<long long>());
+    ++i;
+  }
+  ASSERT_EQ(planned[0].size(), 3u);
+  ASSERT_EQ(planned[1].size(), 3u);
+  for (size_t m = 0; m < 3; ++m) EXPECT_GT(planned[1][m], planned[0][m]) << m;
+  EXPECT_GT(planned[1][0], 1.2 * static_cast<double>(planned[0][0]));  // Local: 1.45x
+}
+
 TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_all.json";
