@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runs.hpp"
 #include "test_support.hpp"
 
 #ifdef PDTRACK_CLI
@@ -34,10 +35,7 @@ std::string study_command(const fs::path& json, int threads = 2) {
   return c;
 }
 
-nlohmann::json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
+using test::read_json;
 
 // The table's data rows (the first table: 18 columns), split at '|'.
 std::vector<std::vector<std::string>> table_rows(const std::string& out) {

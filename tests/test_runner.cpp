@@ -18,6 +18,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runs.hpp"
 #include "test_support.hpp"
 
 #ifdef PDTRACK_CLI
@@ -25,34 +26,16 @@ namespace pdtrack {
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string out;
-};
-Result run(const std::string& args) {
-  Result r{0, {}};
-  r.out = test::run_command(std::string(PDTRACK_CLI) + " " + args, r.status);
-  return r;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::path(PDTRACK_BINARY_DIR) / "test_runner" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-nlohmann::json read_json(const fs::path& f) {
-  std::ifstream in(f);
-  return nlohmann::json::parse(in);
-}
+using test::read_json;
+using test::run_cli;
+fs::path scratch(const std::string& name) { return test::empty_scratch_dir("test_runner/" + name); }
 
 std::string kick() { return (test::shared_dir() / "mocap/deepmimic/humanoid3d_kick.txt").string(); }
 
 TEST(Runner, JsonHasThreeMethodsTimesTwoScalesWithConsistentCountsAndRatios) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = scratch("json");
-  const Result r = run("eval " + kick() + " --json " + (dir / "out.json").string() + " --threads 2");
+  const test::CliResult r = run_cli("eval " + kick() + " --json " + (dir / "out.json").string() + " --threads 2");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = read_json(dir / "out.json");
   ASSERT_EQ(j["clips"].size(), 1u);
@@ -95,7 +78,7 @@ TEST(Runner, ResultsAreByteIdenticalWhateverTheThreadCount) {
   std::string dumps[2];
   for (int k = 0; k < 2; ++k) {
     const fs::path f = dir / ("t" + std::to_string(k) + ".json");
-    const Result r = run("eval " + kick() + " " + (test::shared_dir() / "mocap/cmu/88_06.bvh").string() +
+    const test::CliResult r = run_cli("eval " + kick() + " " + (test::shared_dir() / "mocap/cmu/88_06.bvh").string() +
                          " --json " + f.string() + " --threads " + (k == 0 ? "1" : "3"));
     ASSERT_EQ(r.status, 0) << r.out;
     auto j = read_json(f);
@@ -108,7 +91,7 @@ TEST(Runner, ResultsAreByteIdenticalWhateverTheThreadCount) {
 TEST(Runner, ExrErrorMapsHoldTheSameNumbersAsTheCsv) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = scratch("maps");
-  const Result r = run("eval " + kick() + " --methods lincomp --scales 1.1 --csv " + (dir / "csv").string() +
+  const test::CliResult r = run_cli("eval " + kick() + " --methods lincomp --scales 1.1 --csv " + (dir / "csv").string() +
                        " --exr " + (dir / "exr").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const fs::path exr = dir / "exr" / "humanoid3d_kick_lincomp_scale1.1.exr";
@@ -147,7 +130,7 @@ TEST(Runner, ExrErrorMapsHoldTheSameNumbersAsTheCsv) {
   }
   EXPECT_EQ(rows, static_cast<long>(width) * 18);
   // Outputs are never overwritten unless asked.
-  const Result again = run("eval " + kick() + " --methods lincomp --scales 1.1 --exr " + (dir / "exr").string());
+  const test::CliResult again = run_cli("eval " + kick() + " --methods lincomp --scales 1.1 --exr " + (dir / "exr").string());
   EXPECT_NE(again.status, 0);
   EXPECT_NE(again.out.find("not overwritten"), std::string::npos) << again.out;
 }
@@ -157,7 +140,7 @@ TEST(Runner, ExrErrorMapsHoldTheSameNumbersAsTheCsv) {
 TEST(Runner, SweepOverBetaAtZeroGivesWorldExactly) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path dir = scratch("sweep");
-  const Result r = run("sweep " + kick() + " --param beta --values 0,1 --methods world,lincomp --scales 1.1 --json " +
+  const test::CliResult r = run_cli("sweep " + kick() + " --param beta --values 0,1 --methods world,lincomp --scales 1.1 --json " +
                        (dir / "s.json").string() + " --csv " + (dir / "s.csv").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = read_json(dir / "s.json");
@@ -185,7 +168,7 @@ TEST(Runner, OutputFilesAreNeverOverwrittenSilentlyNorLostSilently) {
   for (const std::string& command :
        {"sweep " + motion + trim + " --param kp --values 200 --methods world --json ",
         "stress " + motion + " --max-seconds 0.3 --methods world --json "}) {
-    Result r = run(command + kept.string());
+    test::CliResult r = run_cli(command + kept.string());
     EXPECT_NE(r.status, 0) << command;
     EXPECT_NE(r.out.find("kept.json: exists; not overwritten (pass --force to replace it)"), std::string::npos)
         << r.out;
@@ -194,11 +177,11 @@ TEST(Runner, OutputFilesAreNeverOverwrittenSilentlyNorLostSilently) {
     std::getline(in, line);
     EXPECT_EQ(line, "the user's");
     // A path that cannot be opened: its folder is a file.
-    r = run(command + (kept / "x.json").string());
+    r = run_cli(command + (kept / "x.json").string());
     EXPECT_NE(r.status, 0) << command;
     EXPECT_NE(r.out.find("x.json: cannot open for writing"), std::string::npos) << r.out;
   }
-  const Result forced = run("sweep " + motion + trim + " --param kp --values 200 --methods world --force --json " +
+  const test::CliResult forced = run_cli("sweep " + motion + trim + " --param kp --values 200 --methods world --force --json " +
                             kept.string());
   ASSERT_EQ(forced.status, 0) << forced.out;
   EXPECT_EQ(read_json(kept)["param"], "kp");
@@ -209,7 +192,7 @@ TEST(Runner, MalformedMotionFailsClearlyAndNothingPartialIsReported) {
   const fs::path dir = scratch("bad");
   const fs::path bad = dir / "broken.bvh";
   std::ofstream(bad) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
-  const Result r = run("eval " + kick() + " " + bad.string());
+  const test::CliResult r = run_cli("eval " + kick() + " " + bad.string());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("broken.bvh"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("Tracking Results"), std::string::npos) << r.out;

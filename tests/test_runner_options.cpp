@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_runs.hpp"
 #include "test_support.hpp"
 
 #ifdef PDTRACK_CLI
@@ -15,27 +16,9 @@ namespace pdtrack {
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string out;
-};
-Result run(const std::string& args) {
-  Result r{0, {}};
-  r.out = test::run_command(std::string(PDTRACK_CLI) + " " + args, r.status);
-  return r;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::path(PDTRACK_BINARY_DIR) / "test_runner_options" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-nlohmann::json read_json(const fs::path& f) {
-  std::ifstream in(f);
-  return nlohmann::json::parse(in);
-}
+using test::read_json;
+using test::run_cli;
+fs::path scratch(const std::string& name) { return test::empty_scratch_dir("test_runner_options/" + name); }
 
 std::string kick() { return (test::shared_dir() / "mocap/deepmimic/humanoid3d_kick.txt").string(); }
 
@@ -48,7 +31,7 @@ const std::string settings =
 
 nlohmann::json eval_results(const std::string& scale, const fs::path& dir) {
   const fs::path f = dir / "eval.json";
-  const Result r = run("eval " + kick() + settings + " --scales " + scale + " --json " + f.string());
+  const test::CliResult r = run_cli("eval " + kick() + settings + " --scales " + scale + " --json " + f.string());
   EXPECT_EQ(r.status, 0) << r.out;
   return read_json(f)["results"];
 }
@@ -64,7 +47,7 @@ TEST(RunnerOptions, SweepTakesEvalsOptionsAndMeasuresWhatEvalMeasures) {
     s.replace(s.find(" --kp 300"), 9, "");
     return s;
   }();
-  const Result r = run("sweep " + kick() + sweep_settings + " --scales 1.1 --param kp --values 300 --json " + f.string());
+  const test::CliResult r = run_cli("sweep " + kick() + sweep_settings + " --scales 1.1 --param kp --values 300 --json " + f.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = read_json(f);
   EXPECT_EQ(j["config"]["reference"], "root");
@@ -87,7 +70,7 @@ TEST(RunnerOptions, StressTakesEvalsOptionsAndItsUndisturbedRunIsEvals) {
   const fs::path dir = scratch("stress");
   const auto eval = eval_results("1.1", dir);
   const fs::path f = dir / "stress.json";
-  const Result r = run("stress " + kick() + settings +
+  const test::CliResult r = run_cli("stress " + kick() + settings +
                        " --scales 1.1 --speed 1 --tail 0 --push-newtons 0 --garbage 0 --json " + f.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = read_json(f);
@@ -125,7 +108,7 @@ TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
   };
   for (const std::string& command : commands)
     for (const auto& [option, message] : bad) {
-      const Result r = run(command + option);
+      const test::CliResult r = run_cli(command + option);
       EXPECT_NE(r.status, 0) << command << option;
       EXPECT_NE(r.out.find(message), std::string::npos) << command << option << "\n" << r.out;
       EXPECT_EQ(r.out.find("Tracking Results"), std::string::npos) << r.out;
@@ -145,7 +128,7 @@ TEST(RunnerOptions, SweepAndStressRefuseWhatTheyWouldIgnore) {
       {"stress " + motion + " --soak 1 --methods local --speed 2", "--speed: not with --soak"},
   };
   for (const auto& [command, message] : bad) {
-    const Result r = run(command);
+    const test::CliResult r = run_cli(command);
     EXPECT_NE(r.status, 0) << command;
     EXPECT_NE(r.out.find(message), std::string::npos) << command << "\n" << r.out;
   }

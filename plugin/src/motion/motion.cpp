@@ -153,17 +153,8 @@ RetargetedMotion retarget_source_clip(SourceClip clip, std::string_view source, 
   }
   m.info.map_name = map.name;
   m.info.skeleton_name = user_map ? "user map " + map.name : map.name;
-  for (int b = 0; b < human_body_count; ++b) {
-    const BodySource& s = map.bodies[static_cast<size_t>(b)];
-    std::string d = s.synthesize ? "synthesised" : s.rotation;
-    if (!s.synthesize && (s.origin.size() != 1 || s.origin.front() != s.rotation)) {
-      d += " (origin ";
-      for (size_t k = 0; k < s.origin.size(); ++k) d += (k ? " + " : "") + s.origin[k];
-      d += s.origin.size() > 1 ? ", mean)" : ")";
-    }
-    for (const auto& x : s.merged) d += ", merges " + x;
-    m.info.body_source[static_cast<size_t>(b)] = d;
-  }
+  for (int b = 0; b < human_body_count; ++b)
+    m.info.body_source[static_cast<size_t>(b)] = describe_body_source(map.bodies[static_cast<size_t>(b)]);
   if (o.drop_leading_tpose) {
     m.info.dropped_leading_frames = leading_tpose_frames(clip);
     drop_first_frames(clip, m.info.dropped_leading_frames);

@@ -196,4 +196,15 @@ bool map_needs_mesh(const SkeletonMap& map) {
   return false;
 }
 
+std::string describe_body_source(const BodySource& s) {
+  std::string d = s.synthesize ? "synthesised" : s.rotation;
+  if (!s.synthesize && (s.origin.size() != 1 || s.origin.front() != s.rotation)) {
+    d += " (origin ";
+    for (size_t k = 0; k < s.origin.size(); ++k) d += (k ? " + " : "") + s.origin[k];
+    d += s.origin.size() > 1 ? ", mean)" : ")";
+  }
+  for (const auto& x : s.merged) d += ", merges " + x;
+  return d;
+}
+
 }  // namespace pdtrack

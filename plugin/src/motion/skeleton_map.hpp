@@ -65,4 +65,9 @@ SkeletonMap select_skeleton_map(const SourceClip& clip);
 // Whether any body's tip needs a rig's mesh (MapTip::Kind::mesh_toward, mesh_up).
 bool map_needs_mesh(const SkeletonMap& map);
 
+// What drives a body, for MotionInfo / RigInfo::body_source: "synthesised",
+// or the rotation's joint, with its origin's joints when they differ and
+// the joints merged into it ("Hips", "LeftUpLeg (origin A + B, mean), merges C").
+std::string describe_body_source(const BodySource& source);
+
 }  // namespace pdtrack

@@ -225,16 +225,8 @@ Rig build_rig(const RigScene& scene, const RigOptions& o) {
   double lo = 1e300, hi = -1e300;
   for (const SkinSample& s : world_samples) lo = std::min(lo, s.position_world_m.z), hi = std::max(hi, s.position_world_m.z);
   i.height_m = hi - lo;
-  for (int b = 0; b < human_body_count; ++b) {
-    const BodySource& s = map.bodies[static_cast<size_t>(b)];
-    std::string d = s.synthesize ? "synthesised" : s.rotation;
-    if (!s.synthesize && (s.origin.size() != 1 || s.origin.front() != s.rotation)) {
-      d += " (origin ";
-      for (size_t k = 0; k < s.origin.size(); ++k) d += (k ? " + " : "") + s.origin[k];
-      d += s.origin.size() > 1 ? ", mean)" : ")";
-    }
-    i.body_source[static_cast<size_t>(b)] = d;
-  }
+  for (int b = 0; b < human_body_count; ++b)
+    i.body_source[static_cast<size_t>(b)] = describe_body_source(map.bodies[static_cast<size_t>(b)]);
   rig.animations = std::move(anims);
 
   // The fitted character must give a valid model.
