@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include <GLFW/glfw3.h>
 
@@ -69,7 +70,15 @@ App::App(const Options& options)
   }
   LoadedClip first = load_clip(clips_.front(), rigs_, character_);  // the first clip must load
   sim_ = std::make_unique<Simulation>(first.motion, options_.simulation);
+  if (!options_.getup_dir.empty()) load_getup_clips(options_.getup_dir);
   use_clip(std::move(first));
+}
+
+void App::load_getup_clips(const std::filesystem::path& dir) {
+  const auto down = dir / "humanoid3d_getup_facedown.txt", up = dir / "humanoid3d_getup_faceup.txt";  // both there: options.cpp
+  pdtrack::MotionOptions mo;
+  mo.rate_hz = 1.0 / sim_->world().tick_s();
+  sim_->set_getup_clips(pdtrack::load_motion(down, mo), pdtrack::load_motion(up, mo));
 }
 
 void App::use_clip(LoadedClip clip) {
@@ -326,7 +335,8 @@ void App::print_status(const std::string& event) const {
   const pdtrack::RootStrength& root = sim_->tracker().settings().root;  // what the tracker uses
   std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld linear_cm %.3f "
               "contact %d props %d floor_z %.4f penetration_mm %.3f root_force_pct %.3f skin %d "
-              "state %s root %s root_force_budget %.2f root_moment_budget %.2f muscles %.2f knockdowns %d shapes %d clips %d clip %d\n",
+              "state %s root %s root_force_budget %.2f root_moment_budget %.2f muscles %.2f knockdowns %d shapes %d clips %d clip %d "
+              "getups %d lifts %d\n",
               frame_, event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
               sim_->settings().tracker.error.beta, sim_->settings().tracker.gains.kp, view_.paused ? 1 : 0, sim_->ticks(),
               sim_->errors().latest(ErrorMonitor::linear_all), sim_->tracker().contact_mode() ? 1 : 0,
@@ -335,7 +345,8 @@ void App::print_status(const std::string& event) const {
               contact ? 100 * contact->totals.mean_root_force() : 0.0, rig_ && view_.skin ? 1 : 0,
               pdtrack::to_string(sim_->state()), root_mode_name(root.mode), root.max_force, root.max_moment,
               sim_->mean_muscle_strength(), sim_->tracker().status().knockdowns,
-              view_.collision_shapes && sim_->tracker().motion().contact_model() ? 1 : 0, int(clips_.size()), current_clip_);
+              view_.collision_shapes && sim_->tracker().motion().contact_model() ? 1 : 0, int(clips_.size()), current_clip_,
+              sim_->tracker().status().getups, sim_->tracker().status().lifts);
   std::fflush(stdout);
 }
 

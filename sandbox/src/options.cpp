@@ -1,5 +1,7 @@
 #include "options.hpp"
 
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 
 #include "throwing.hpp"
@@ -45,6 +47,15 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
   app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
   app.add_option("--data", o.data_dir, "the project's data folder (for the default motion)");
+  app.add_option("--getup-dir", o.getup_dir,
+                 "a folder with humanoid3d_getup_facedown.txt and humanoid3d_getup_faceup.txt (tools/fetch_deepmimic.sh): "
+                 "a fallen character gets up with them (default: none, the root lifts it back)")
+      ->check([](const std::string& dir) {
+        for (const char* f : {"humanoid3d_getup_facedown.txt", "humanoid3d_getup_faceup.txt"})
+          if (!std::filesystem::exists(std::filesystem::path(dir) / f))
+            return dir + " does not hold " + f + " (tools/fetch_deepmimic.sh fetches the get-up clips)";
+        return std::string();
+      });
   app.add_option("--capture-dir", o.capture_dir, "folder for F12's EXR files");
   app.add_flag("--check-gl", o.check_gl, "count GL errors (debug output + glGetError per frame); exit 3 if any");
   app.add_option("--frame-dt", o.frame_dt_s, "simulated seconds per frame (default: wall clock; with --frames one 10 ms tick)")

@@ -24,6 +24,7 @@ struct Options {
   std::string drops;                           // scripted file drops "hero.x;b.bvh@40" (the drop callback's handler)
   int width = 1280, height = 720;
   std::filesystem::path data_dir;              // the project's data/ (default motion)
+  std::filesystem::path getup_dir;             // the DeepMimic get-up clips' folder; none: a fallen character is lifted
   std::filesystem::path capture_dir = ".";     // where F12 writes
   bool check_gl = false;                       // fail (exit 3) on any GL error
   double frame_dt_s = 0;                       // simulated seconds per frame; 0: the wall clock (with --frames: one tick)

@@ -331,6 +331,8 @@ void UiPanel::draw_strength_tab(const Simulation& sim, std::vector<Command>& com
   ImGui::TextDisabled("for %.1f s", tick_s * double(status.ticks - status.state_since_tick));
   if (!status.last_change.reason.empty()) ImGui::TextWrapped("last change: %s", status.last_change.reason.c_str());
   ImGui::Text("knockdowns %d, get-ups %d, lifts %d", status.knockdowns, status.getups, status.lifts);
+  ImGui::TextDisabled(tracker.has_getup_clips() ? "get-up clips: loaded (--getup-dir)"
+                                                : "no get-up clips: the root lifts a fallen character (--getup-dir)");
   if (ImGui::Button("kill (D)")) commands.push_back({Action::kill});
   ImGui::SameLine();
   if (ImGui::Button("revive (V)")) commands.push_back({Action::revive});

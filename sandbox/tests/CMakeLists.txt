@@ -287,7 +287,34 @@ endforeach()
 set_tests_properties(sandbox_recovery_dead_grey sandbox_recovery_dead_no_red PROPERTIES FIXTURES_REQUIRED recovery_dead)
 set_tests_properties(sandbox_recovery_revive_green sandbox_recovery_revive_no_red PROPERTIES FIXTURES_REQUIRED recovery_revive)
 set_tests_properties(sandbox_recovery_back_red sandbox_recovery_back_no_tint sandbox_recovery_back_no_slate PROPERTIES FIXTURES_REQUIRED recovery_back)
-set(_recovery_runs sandbox_drop_bad_file sandbox_recovery_keys sandbox_recovery_click sandbox_recovery_throw_limited_run sandbox_recovery_throw_full_run
+# With the DeepMimic get-up clips (--getup-dir; tools/fetch_deepmimic.sh
+# puts them in ../shared): contact mode off and on again (C C: two rebuilt
+# trackers keep the clips), killed, then revived lying face down, the
+# character tracks the face-down get-up clip (from its best-matching frame)
+# and is back in tracking, got up, not lifted (without the clips kept
+# through the rebuilds: lifted, measured). Skipped, saying so, when the
+# clips are absent. A folder without them is refused before any window
+# opens, naming the missing file.
+get_filename_component(_getup_dir ${PROJECT_SOURCE_DIR}/../shared/mocap/deepmimic-extra ABSOLUTE)
+if(EXISTS ${_getup_dir}/humanoid3d_getup_facedown.txt AND EXISTS ${_getup_dir}/humanoid3d_getup_faceup.txt)
+  add_test(NAME sandbox_recovery_getup_run
+    COMMAND ${_run} recovery_getup --frames 300 ${_window} --hide-panel --hide-desired --getup-dir ${_getup_dir}
+            --keys "C@3,C@4,D@10,V@60,q@61,q@299" --screenshot ${_work}/recovery_getup.png
+            --expect-status "${_check} fields @LOG@ 61:state=recovering 61:getups=0 299:state=tracking 299:getups=1 299:lifts=0"
+            --expect-status "${_check} line @LOG@ state dead -> recovering tick 57 reason forced, lying face down: humanoid3d_getup_facedown")
+  add_test(NAME sandbox_recovery_getup_red COMMAND ${_check} count ${_work}/recovery_getup.png red 4000)
+  set_tests_properties(sandbox_recovery_getup_run PROPERTIES FIXTURES_SETUP recovery_getup TIMEOUT 120)
+  set_tests_properties(sandbox_recovery_getup_red PROPERTIES FIXTURES_REQUIRED recovery_getup)
+else()
+  add_test(NAME sandbox_recovery_getup_run
+    COMMAND ${CMAKE_COMMAND} -E echo "SKIP: ${_getup_dir} has no get-up clips (tools/fetch_deepmimic.sh fetches them)")
+  set_tests_properties(sandbox_recovery_getup_run PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:")
+endif()
+add_test(NAME sandbox_getup_dir_refused
+  COMMAND bash -c "! \"$1\" --getup-dir \"$2\" 2>\"$3\" && grep -q 'does not hold humanoid3d_getup_facedown.txt' \"$3\""
+          bash $<TARGET_FILE:pdtrack_sandbox> ${_work}/no_such_dir ${_work}/getup_refused.err)
+
+set(_recovery_runs sandbox_drop_bad_file sandbox_recovery_getup_run sandbox_recovery_keys sandbox_recovery_click sandbox_recovery_throw_limited_run sandbox_recovery_throw_full_run
   sandbox_recovery_dead_run sandbox_recovery_revive_run sandbox_recovery_back_run)
 
 # A dropped file that cannot play (missing) names itself on stderr and stays
