@@ -110,10 +110,10 @@ struct RecoverySettings {
   // (rad/s; 0: the tracking limit alone). A knocked-down body spinning
   // faster than the 100 Hz step integrates gains energy without bound
   // (measured, docs/reliability.md: a 187 N s hit on a forearm under a
-  // limited root, 33 m throws, 86 kJ from ~2.3 kJ; the same run at 200 or
-  // 400 Hz peaks at 2.3-2.4 kJ). Nothing the character does off tracking
-  // needs more: Jolt's default for its bodies, ragdolls included (an eighth
-  // of a turn per 60 Hz step, 0.25 pi x 60).
+  // limited root reached 86 kJ and was thrown 21 m at 157 rad/s; the same
+  // run at 200 or 400 Hz peaks at 2.3-2.4 kJ). Nothing the character does
+  // off tracking needs more: Jolt's default for its bodies, ragdolls
+  // included (an eighth of a turn per 60 Hz step, 0.25 pi x 60).
   double max_angular_speed_rad_s = 47.1;
 };
 

@@ -176,7 +176,9 @@ struct TrackerSettings {
   // eighth of a turn per 60 Hz step, 47 rad/s); it is above the fastest
   // human segment (a pitcher's upper arm, ~130 rad/s): under the paper's
   // controller no clip of ours reaches it (its tables are unchanged by it);
-  // the contact-aware controller's feet do where they turn over.
+  // the contact-aware controller's feet do where they turn over. Off
+  // tracking (unpinned, recovering, dead) RecoverySettings's lower limit
+  // holds instead.
   double max_angular_speed_rad_s = 157.0;
 };
 
