@@ -98,10 +98,6 @@ struct Reference {
   std::vector<double> angular_deg, linear_cm;
 };
 
-struct GetUps {
-  RetargetedMotion face_down, face_up;
-};
-
 // Pushes of one clip: sizes from min to max evenly (k-th of n), and from the
 // seed the body (any of the 18), the time (uniform in [1 s, clip end - 1 s])
 // and the horizontal direction (uniform angle).
@@ -145,7 +141,7 @@ TrackerSettings tracker_settings(const Setting& s, const EvaluationConfig& confi
 // One simulation: the clip from its first frame, `push` (none: the
 // reference run, which fills `reference_out`) and `ticks` ticks in all.
 Outcome simulate(const std::shared_ptr<const TrackedMotion>& prepared, const TrackerSettings& settings,
-                 const ContactSolverSettings& solver, const GetUps* getups, const PushStudyOptions& o, const Push* push, int ticks,
+                 const ContactSolverSettings& solver, const GetUpMotions* getups, const PushStudyOptions& o, const Push* push, int ticks,
                  const Reference* reference, Reference* reference_out) {
   PhysicsWorld world(1.0 / prepared->rate_hz(), prepared->simulated_model().gravity_world());
   world.set_contact_solver(solver);
@@ -361,15 +357,11 @@ int run_push_study(const PushStudyOptions& o) {
   // The get-up clips: a folder that was named must hold them.
   const bool named = !o.getup_dir.empty();
   const std::filesystem::path dir = named ? std::filesystem::path(o.getup_dir) : std::filesystem::path("../shared/mocap/deepmimic-extra");
-  const auto down = dir / "humanoid3d_getup_facedown.txt", up = dir / "humanoid3d_getup_faceup.txt";
-  std::optional<GetUps> getups;
-  MotionOptions mo;
-  mo.rate_hz = o.run.rate_hz;
-  if (std::filesystem::exists(down) && std::filesystem::exists(up)) {
-    getups = GetUps{load_motion(down, mo), load_motion(up, mo)};
+  std::optional<GetUpMotions> getups;
+  if (const std::string missing = missing_getup_clip(dir); missing.empty()) {
+    getups = load_getup_clips(dir, o.run.rate_hz);
   } else if (named) {
-    throw std::invalid_argument("--getup-dir: " + dir.string() +
-                                " does not hold humanoid3d_getup_facedown.txt and humanoid3d_getup_faceup.txt");
+    throw std::invalid_argument("--getup-dir: " + dir.string() + " does not hold " + missing);
   } else {
     std::fprintf(stderr, "pdtrack: no get-up clips in %s: fallen characters are lifted back by the root\n",
                  dir.string().c_str());
@@ -394,7 +386,7 @@ int run_push_study(const PushStudyOptions& o) {
   });
   const double h = 1.0 / o.run.rate_hz;
   const int after_ticks = static_cast<int>(std::lround(o.after_s / h));
-  const GetUps* g = getups ? &*getups : nullptr;
+  const GetUpMotions* g = getups ? &*getups : nullptr;
 
   // The unpushed reference runs (clip-major, then setting), as long as the
   // longest pushed run of their clip.

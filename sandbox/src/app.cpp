@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include <GLFW/glfw3.h>
 
@@ -70,15 +69,9 @@ App::App(const Options& options)
   }
   LoadedClip first = load_clip(clips_.front(), rigs_, character_);  // the first clip must load
   sim_ = std::make_unique<Simulation>(first.motion, options_.simulation);
-  if (!options_.getup_dir.empty()) load_getup_clips(options_.getup_dir);
+  if (!options_.getup_dir.empty())  // both files there: options.cpp
+    sim_->set_getup_clips(pdtrack::load_getup_clips(options_.getup_dir, 1.0 / sim_->world().tick_s()));
   use_clip(std::move(first));
-}
-
-void App::load_getup_clips(const std::filesystem::path& dir) {
-  const auto down = dir / "humanoid3d_getup_facedown.txt", up = dir / "humanoid3d_getup_faceup.txt";  // both there: options.cpp
-  pdtrack::MotionOptions mo;
-  mo.rate_hz = 1.0 / sim_->world().tick_s();
-  sim_->set_getup_clips(pdtrack::load_motion(down, mo), pdtrack::load_motion(up, mo));
 }
 
 void App::use_clip(LoadedClip clip) {

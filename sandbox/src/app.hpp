@@ -36,7 +36,6 @@ class App final : public Controls {
  private:
   bool select_clip(int index);  // false (and clip_error_ set) if it does not load
   void character_changed();     // the tracker was rebuilt: new models, new meshes
-  void load_getup_clips(const std::filesystem::path& dir);  // --getup-dir's two clips (a bad file throws, naming it)
   void use_clip(LoadedClip clip);  // its rig (or none) for the skinned mesh
   void set_scale(double scale);  // rebuilds the tracker at the same clip frame
   void render_frame(double elapsed_s);

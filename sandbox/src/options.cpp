@@ -1,9 +1,8 @@
 #include "options.hpp"
 
-#include <filesystem>
-
 #include <CLI/CLI.hpp>
 
+#include "pdtrack/tracker.hpp"
 #include "throwing.hpp"
 
 namespace sandbox {
@@ -51,10 +50,8 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
                  "a folder with humanoid3d_getup_facedown.txt and humanoid3d_getup_faceup.txt (tools/fetch_deepmimic.sh): "
                  "a fallen character gets up with them (default: none, the root lifts it back)")
       ->check([](const std::string& dir) {
-        for (const char* f : {"humanoid3d_getup_facedown.txt", "humanoid3d_getup_faceup.txt"})
-          if (!std::filesystem::exists(std::filesystem::path(dir) / f))
-            return dir + " does not hold " + f + " (tools/fetch_deepmimic.sh fetches the get-up clips)";
-        return std::string();
+        const std::string missing = pdtrack::missing_getup_clip(dir);
+        return missing.empty() ? missing : dir + " does not hold " + missing + " (tools/fetch_deepmimic.sh fetches the get-up clips)";
       });
   app.add_option("--capture-dir", o.capture_dir, "folder for F12's EXR files");
   app.add_flag("--check-gl", o.check_gl, "count GL errors (debug output + glGetError per frame); exit 3 if any");

@@ -49,7 +49,7 @@ void Simulation::build(int frame) {
   // has no shapes and the ground only catches props.
   world_->set_ground(settings_.contact ? pdtrack::ground_on(prepared->floor()) : pdtrack::Ground{});
   tracker_ = std::make_unique<pdtrack::Tracker>(*world_, prepared, settings_.tracker);
-  if (getup_clips_) tracker_->set_getup_clips(getup_clips_->first, getup_clips_->second);
+  if (getup_clips_) tracker_->set_getup_clips(getup_clips_->face_down, getup_clips_->face_up);
   tracker_->restart(frame);
   tracker_->set_state_callback([this](const pdtrack::StateChange& change) {
     if (state_changes_.size() < 64) state_changes_.push_back(change);
@@ -160,9 +160,9 @@ void Simulation::set_root(pdtrack::RootStrength root) {
   reset_measures();
 }
 
-void Simulation::set_getup_clips(pdtrack::RetargetedMotion face_down, pdtrack::RetargetedMotion face_up) {
-  tracker_->set_getup_clips(face_down, face_up);  // checks them (rate, frames) before they are kept
-  getup_clips_.emplace(std::move(face_down), std::move(face_up));
+void Simulation::set_getup_clips(pdtrack::GetUpMotions clips) {
+  tracker_->set_getup_clips(clips.face_down, clips.face_up);  // checks them (rate, frames) before they are kept
+  getup_clips_ = std::move(clips);
 }
 
 void Simulation::set_muscle_strength(int body, double strength) {

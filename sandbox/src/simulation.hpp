@@ -10,7 +10,6 @@
 #include <string>
 #include <optional>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "error_monitor.hpp"
@@ -117,8 +116,7 @@ class Simulation {
   // Get-up clips for every tracker from now on (Tracker::set_getup_clips;
   // kept through rebuilds): a fallen character tracks one to get up instead
   // of being lifted by the root.
-  void set_getup_clips(pdtrack::RetargetedMotion face_down, pdtrack::RetargetedMotion face_up);
-  bool has_getup_clips() const { return getup_clips_.has_value(); }
+  void set_getup_clips(pdtrack::GetUpMotions clips);
   double muscle_strength(int body) const;  // 1 when never set
   double mean_muscle_strength() const;     // over the joints (bodies 1 ..)
   const SimulationSettings& settings() const { return settings_; }
@@ -196,7 +194,7 @@ class Simulation {
 
   pdtrack::RetargetedMotion motion_;
   SimulationSettings settings_;
-  std::optional<std::pair<pdtrack::RetargetedMotion, pdtrack::RetargetedMotion>> getup_clips_;  // face down, face up
+  std::optional<pdtrack::GetUpMotions> getup_clips_;
   std::unique_ptr<pdtrack::PhysicsWorld> world_;
   std::unique_ptr<pdtrack::Tracker> tracker_;
   pdtrack::Vec3 gravity_world_m_s2_ = pdtrack::standard_gravity_world();

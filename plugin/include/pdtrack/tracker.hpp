@@ -13,6 +13,7 @@
 //
 //   auto prepared = pdtrack::prepare_motion(motion, {.scale = 1.1});
 //   for (int k = 0; k < n; ++k) crowd.push_back(std::make_unique<pdtrack::Tracker>(world, prepared));
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <span>
@@ -77,6 +78,17 @@ struct TrackerStatus {
   // Ticks where some body's angular speed was held to TrackerSettings::max_angular_speed_rad_s.
   long long angular_speed_clamped_ticks = 0;
 };
+
+// The DeepMimic get-up clips for Tracker::set_getup_clips
+// (tools/fetch_deepmimic.sh puts humanoid3d_getup_facedown.txt and
+// humanoid3d_getup_faceup.txt in ../shared/mocap/deepmimic-extra).
+struct GetUpMotions {
+  RetargetedMotion face_down, face_up;
+};
+// The first of the two files that `dir` lacks, or "" when it holds both.
+std::string missing_getup_clip(const std::filesystem::path& dir);
+// Both, resampled at rate_hz (the tracker's); load_motion's errors name the file.
+GetUpMotions load_getup_clips(const std::filesystem::path& dir, double rate_hz);
 
 class Tracker {
  public:

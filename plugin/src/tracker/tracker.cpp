@@ -250,6 +250,23 @@ void Tracker::force_state(RecoveryState state) { recovery_->force(state); }
 void Tracker::set_state_callback(std::function<void(const StateChange&)> callback) {
   recovery_->set_callback(std::move(callback));
 }
+namespace {
+constexpr const char* getup_facedown_file = "humanoid3d_getup_facedown.txt";
+constexpr const char* getup_faceup_file = "humanoid3d_getup_faceup.txt";
+}  // namespace
+
+std::string missing_getup_clip(const std::filesystem::path& dir) {
+  for (const char* f : {getup_facedown_file, getup_faceup_file})
+    if (!std::filesystem::exists(dir / f)) return f;
+  return "";
+}
+
+GetUpMotions load_getup_clips(const std::filesystem::path& dir, double rate_hz) {
+  MotionOptions o;
+  o.rate_hz = rate_hz;
+  return GetUpMotions{load_motion(dir / getup_facedown_file, o), load_motion(dir / getup_faceup_file, o)};
+}
+
 void Tracker::set_getup_clips(const RetargetedMotion& face_down, const RetargetedMotion& face_up) {
   for (const RetargetedMotion* m : {&face_down, &face_up})
     if (std::abs(m->rate_hz - motion_->rate_hz()) > 1e-9)
