@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "control/contact_distribution.hpp"
 #include "control/measurement.hpp"
@@ -240,11 +242,12 @@ TEST(ContactAware, TheGroundCarriesAStandingCharacterNotTheRoot) {
   std::printf("standing: residual root force %.3f%% of body weight contact-aware, %.1f%% unaware\n", 100 * aware,
               100 * unaware);
   // Measured 0.013%: the ground carries all but 0.1 N. With Bullet's 10
-  // iterations a foot turns over at its landing (tick 6) and the outcome is
-  // chance (0.07% to 49% by clip length: StandingOnClipsOfEveryLength,
-  // docs/contact-control.md). Planned at the sole's corners or through the
-  // ankles, with backward-difference velocities, or with Bullet's one point
-  // per step, it was 40-85%.
+  // iterations the solver delivers the plan only in part: 1.3-3.3% by clip
+  // length (StandingOnClipsOfEveryLength, docs/contact-control.md). Planned
+  // at the sole's corners or through the ankles, with backward-difference
+  // velocities, or with Bullet's one point per step, it was 40-85%; with
+  // the stance's rest in exactly one tick the load swings between the feet
+  // (0.28%).
   EXPECT_LT(aware, 0.0003);
   EXPECT_NEAR(unaware, 1.0, 0.02);  // measured 100.0%: the root carries the whole weight
   ASSERT_FALSE(planned.empty());
@@ -277,6 +280,60 @@ TEST(ContactAware, AFootInTheAirGetsNoPlannedForce) {
   EXPECT_EQ(tracker.status().divergence_events, 0);
 }
 
+// Forces are planned only where the feet touch now: at the bodies' poses
+// when the plan is made, not where the last collision detection found the
+// points (before the last step moved the feet). A standing character
+// lifted 3 mm just before the plan (a clear-forces callback runs before the
+// tracker's) still has the manifold's points, at their detected distance of
+// about 0.1 mm, and gets no planned force; planning at them (the manifold's
+// own distances) asks the ground for forces it cannot deliver.
+TEST(ContactAware, AFootLiftedOffSinceTheLastCollisionDetectionGetsNoForce) {
+  OnTheGround g(test::still_motion(2.0), true, converged());
+  Tracker& tracker = g.tracker;
+  PhysicsWorld& world = g.world;
+  for (int k = 0; k < 60; ++k) world.step();
+  ASSERT_FALSE(tracker.planned_contacts().empty());  // standing: both feet planned
+  const Vec3 up = g.prepared->floor().normal_world;
+  bool lift = true;
+  world.pre_tick().add(
+      [&](double) {
+        if (!lift) return;
+        lift = false;
+        State s = State::zero(tracker.simulated_model());
+        tracker.character().read_state(s);
+        s.root_position_world_m += 3e-3 * up;
+        tracker.character().set_state(s);
+      },
+      TickPhase::clear_forces);
+  world.step();
+  EXPECT_TRUE(tracker.planned_contacts().empty()) << tracker.planned_contacts().size() << " points planned";
+  for (int k = 0; k < 60; ++k) world.step();  // it lands again and stands
+  EXPECT_FALSE(tracker.planned_contacts().empty());
+  EXPECT_EQ(tracker.status().divergence_events, 0);
+}
+
+// A contact control the plan cannot use is refused by name, and the old
+// settings stay.
+TEST(ContactAware, BadContactSettingsAreRefusedAndKeepTheOldOnes) {
+  PhysicsWorld world;
+  Tracker tracker(world, test::still_motion(0.5));
+  auto refused = [&](auto change) {
+    TrackerSettings s = tracker.settings();
+    change(s.contact);
+    try {
+      tracker.set_settings(s);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("touching_m"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(tracker.settings().contact.touching_m, ContactControl{}.touching_m);
+  };
+  refused([](ContactControl& c) { c.touching_m = -1e-4; });
+  refused([](ContactControl& c) { c.touching_m = std::nan(""); });
+  refused([](ContactControl& c) { c.stance_rest_ticks = 0.5; });
+  refused([](ContactControl& c) { c.regularization = 0.0; });
+}
+
 TEST(ContactAware, RerunsAreBitIdentical) {
   const RetargetedMotion motion = test::synthetic_motion(2.0, 0.3);
   auto run = [&] {
@@ -302,10 +359,12 @@ namespace {
 // (translational, of each body's centre of mass, from the poses'
 // differences over a tick) does not grow from the first ten seconds to the
 // last, and the character comes to rest as the contact-unaware one does
-// (with the solver converged, measured 2.5e-10 J over the first ten seconds,
-// 4.5e-16 J over the last, 5.1e-8 J at worst; with Bullet's 10 iterations
-// and a foot turned over, 0.77 J and 195 J; the design that planned through
-// the ankles rocked at 2.25 J with 112 J peaks: docs/contact-control.md).
+// (with the solver converged, measured 1.4e-8 J over the first ten seconds,
+// 2.0e-16 J over the last, 2.6e-6 J at worst; with the stance's rest in
+// exactly one tick the load swung between the feet, 2.8e-3 J and 1.2 J;
+// with Bullet's 10 iterations and a foot turned over (an earlier design),
+// 0.77 J and 195 J; through the ankles 2.25 J with 112 J peaks:
+// docs/contact-control.md).
 TEST(ContactAware, AMinuteOfStandingInjectsNoEnergy) {
   OnTheGround g(test::still_motion(60.0), true, converged());
   Tracker& tracker = g.tracker;
@@ -337,21 +396,22 @@ TEST(ContactAware, AMinuteOfStandingInjectsNoEnergy) {
   EXPECT_EQ(tracker.status().divergence_events, 0);
   EXPECT_LT(final, 1e-14);
   EXPECT_LT(final, 1.5 * first);
-  EXPECT_LT(first, 5e-10);
-  EXPECT_LT(worst, 1e-7);
+  EXPECT_LT(first, 3e-8);
+  EXPECT_LT(worst, 5e-6);
 }
 
 
 // Standing still on clips of different lengths (the same frames; only the
-// floor fit's sums differ, in their last bits). With Bullet's 10 solver
-// iterations it is chance (docs/contact-control.md, "Standing: the contact
-// solver"): on every length a foot passes 45 degrees at the landing (tick 6
-// or 8), on one it ends turned over, the root carrying 0.07 to 49% of the
-// body weight; what holds there is no divergence event and no planned force
-// that pulls. With the solver converged (100 iterations) every length
-// stands on flat feet with the root carrying almost nothing (measured
-// 0.013-0.020% on each). PDTRACK_CONTACT_VERBOSE=1 prints each run
-// (the docs' table).
+// floor fit's sums differ, in their last bits). With the solver converged
+// (100 iterations) every length stands on flat feet with the root carrying
+// almost nothing (measured 0.013-0.020% on each). With Bullet's 10
+// iterations the plan is delivered in part: the root carries 1.3-3.3%, no
+// foot passes 45 degrees (measured at the defaults; the outcome there is
+// sensitive: a stance rest of 1.3 ticks turns a foot over on one length,
+// and before the contact points were read at the current poses every
+// length had a foot past 45 degrees at its landing, docs/contact-control.md,
+// "Standing: the contact solver"). PDTRACK_CONTACT_VERBOSE=1 prints each
+// run (the docs' table).
 TEST(ContactAware, StandingOnClipsOfEveryLength) {
   for (const int iterations : {ContactSolverSettings{}.iterations, converged().iterations}) {
     ContactSolverSettings solver;
@@ -379,11 +439,9 @@ TEST(ContactAware, StandingOnClipsOfEveryLength) {
         if (k >= 50) sum += glm::length(g.tracker.root_wrench().force_n) / weight, ++n;
       }
       EXPECT_EQ(g.tracker.status().divergence_events, 0) << clip_s;
-      if (iterations == converged().iterations) {
-        EXPECT_LT(sum / n, 0.0005) << clip_s << " s";
-        EXPECT_EQ(first_over_45[0], -1) << clip_s << " s";
-        EXPECT_EQ(first_over_45[1], -1) << clip_s << " s";
-      }
+      EXPECT_LT(sum / n, iterations == converged().iterations ? 0.0005 : 0.05) << clip_s << " s";
+      EXPECT_EQ(first_over_45[0], -1) << clip_s << " s";
+      EXPECT_EQ(first_over_45[1], -1) << clip_s << " s";
       if (std::getenv("PDTRACK_CONTACT_VERBOSE"))
         std::printf("%d iterations, clip %.0f s: residual %.3f%% of body weight (from 0.5 s); feet first past 45 deg "
                     "at tick %d / %d (left / right, -1 never), final tilt %.1f / %.1f deg\n",

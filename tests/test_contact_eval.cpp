@@ -71,8 +71,8 @@ TEST(ContactEval, TheAngularSpeedLimitOptionReachesTheTrackers) {
 // --max-sole-tilt reaches the contact-aware plan: on the walk (CMU 02_01,
 // low-passed, the solver converged) a sole planned while within 15 deg of
 // the ground rather than 5 is planned on more ticks under every method
-// (measured: Local 139 -> 201 of 275, World 115 -> 129, Linear
-// Compensation 112 -> 130; docs/contact-control.md, "The flat-sole rule").
+// (measured: Local 170 -> 218 of 275, World 148 -> 186, Linear
+// Compensation 146 -> 174; docs/contact-control.md, "The flat-sole rule").
 TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
   PDTRACK_REQUIRE_SHARED();
   const std::string clip = (test::shared_dir() / "mocap/cmu/02_01.bvh").string();
@@ -96,7 +96,42 @@ TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
   ASSERT_EQ(planned[0].size(), 3u);
   ASSERT_EQ(planned[1].size(), 3u);
   for (size_t m = 0; m < 3; ++m) EXPECT_GT(planned[1][m], planned[0][m]) << m;
-  EXPECT_GT(planned[1][0], 1.2 * static_cast<double>(planned[0][0]));  // Local: 1.45x
+  EXPECT_GT(planned[1][0], 1.2 * static_cast<double>(planned[0][0]));  // Local: 1.28x
+}
+
+// The walk (CMU 02_01, low-passed) with the product's defaults (Bullet's 10
+// solver iterations, the 5 deg flat-sole rule): the feet carry about half
+// the weight, and every method tracks within 1.3x of the contact-unaware
+// controller on the same floor (the tracking goal). Measured:
+// residual 45.7 / 53.7 / 59.8% of body weight, ratio 1.12 / 1.09 / 1.23
+// (Local, World, Linear Compensation). Planning at the contact points as
+// the last collision detection left them, before the step moved the feet
+// (ContactPointPose::as_detected), and at points up to 1 mm off the ground
+// (ContactControl::touching_m at solve_within_m) gave 67-69% at 1.33-2.34x
+// (docs/contact-control.md, "Which contacts").
+TEST(ContactEval, TheWalksFeetCarryItAtTheUnawareControllersTracking) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_walk.json";
+  int status = 0;
+  const std::string out = run_cli("eval " + (test::shared_dir() / "mocap/cmu/02_01.bvh").string() +
+                                      " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 --force "
+                                      "--json " + json.string() + " 2>&1",
+                                  status);
+  ASSERT_EQ(status, 0) << out;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& unaware = j["contact_mode"]["results"];
+  const auto& aware = j["contact_aware"]["results"];
+  ASSERT_EQ(aware.size(), 3u);
+  for (size_t k = 0; k < aware.size(); ++k) {
+    const double residual = aware[k]["contact"]["residual_root_force_mean_pct_bw"].get<double>();
+    const double ratio =
+        aware[k]["all"]["mean_angular_deg"].get<double>() / unaware[k]["all"]["mean_angular_deg"].get<double>();
+    std::printf("%s: residual %.1f%% of body weight, tracking %.2fx the unaware controller's\n",
+                aware[k]["method"].get<std::string>().c_str(), residual, ratio);
+    EXPECT_LT(residual, 62.0) << aware[k]["method"];
+    EXPECT_LT(ratio, 1.3) << aware[k]["method"];
+  }
 }
 
 TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
@@ -127,7 +162,7 @@ TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence)
 
 // The contact-aware controller on every shared clip at both scales, each
 // method: it never diverges, and its root does less than the paper's
-// (measured at x1.0 on CMU: 68-84% of body weight against 104%).
+// (measured at x1.0 on CMU: 69-76% of body weight against 104%).
 TEST(ContactEval, TheContactAwareControllerNeverDivergesAndLeavesLessToTheRoot) {
   PDTRACK_REQUIRE_SHARED();
   const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_aware.json";

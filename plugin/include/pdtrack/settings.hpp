@@ -129,13 +129,23 @@ struct ContactControl {
   // now, lies flat on it (within max_sole_tilt_deg), whose desired sole is
   // this close to that surface, and that moves slower than still_m_s (a
   // sliding or spinning foot does not stand). Other bodies get none.
+  // Touching now: a contact point within touching_m of the surface at the
+  // bodies' current poses. Bullet's contact solver holds a loaded point
+  // 0.05-0.2 mm off the surface (measured: docs/contact-control.md, "Which
+  // contacts"); a point farther off is one Bullet pushes at only if the
+  // step closes its gap, and a plan the ground does not deliver turns the
+  // foot over.
+  double touching_m = 2.5e-4;
   double desired_contact_m = 0.01;
   double still_m_s = 0.3;
   double max_sole_tilt_deg = 5.0;
-  // The planted points come to rest over this many ticks: 1, in one, as
-  // Bullet's contact solver stops them (a slower rest is a plan the ground
-  // does not follow: docs/contact-control.md).
-  double stance_rest_ticks = 1.0;
+  // The planted points come to rest over this many ticks: about one, as
+  // Bullet's contact solver stops them (a much slower rest is a plan the
+  // ground does not follow: 8.9% residual standing at 5). Not exactly one:
+  // that rest and Bullet's, both stopping the points within the step, make
+  // a two-tick oscillation of the load between the feet that grows
+  // (measured standing: docs/contact-control.md, "The stance's rest").
+  double stance_rest_ticks = 1.2;
   // A body's planned load grows by at most this fraction of the body weight
   // a tick beyond what the ground delivered to it in the last step.
   double load_ramp = 1.0;

@@ -19,7 +19,7 @@ ContactKind kind_of(const btCollisionObject& other, bool same_character) {
 }  // namespace
 
 int read_contact_points(const btCollisionWorld& world, const CharacterColliders& colliders,
-                        std::span<ContactPoint> out, double touch_m) {
+                        std::span<ContactPoint> out, double touch_m, ContactPointPose pose) {
   const btDispatcher* dispatcher = world.getDispatcher();
   int found = 0;
   for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
@@ -35,14 +35,20 @@ int read_contact_points(const btCollisionWorld& world, const CharacterColliders&
     const ContactKind kind = kind_of(ours_is_a ? *b : *a, body_a >= 0 && body_b >= 0);
     for (int k = 0; k < manifold->getNumContacts(); ++k) {
       const btManifoldPoint& p = manifold->getContactPoint(k);
-      const double distance = p.getDistance();
+      btVector3 on_a = p.getPositionWorldOnA(), on_b = p.getPositionWorldOnB();
+      double distance = p.getDistance();
+      if (pose == ContactPointPose::current) {
+        on_a = a->getWorldTransform() * p.m_localPointA;
+        on_b = b->getWorldTransform() * p.m_localPointB;
+        distance = (on_a - on_b).dot(p.m_normalWorldOnB);
+      }
       if (!(distance < touch_m || p.getAppliedImpulse() > 0.0)) continue;
       if (found < static_cast<int>(out.size())) {
         ContactPoint& c = out[static_cast<size_t>(found)];
         c.body = body;
         c.other_body = kind == ContactKind::self ? other_body : -1;
         c.kind = kind;
-        c.point_world_m = from_bt(ours_is_a ? p.getPositionWorldOnA() : p.getPositionWorldOnB());
+        c.point_world_m = from_bt(ours_is_a ? on_a : on_b);
         c.normal_world = (ours_is_a ? 1.0 : -1.0) * from_bt(p.m_normalWorldOnB);
         c.depth_m = distance < 0.0 ? -distance : 0.0;
         c.normal_impulse_ns = p.getAppliedImpulse();

@@ -15,6 +15,12 @@ int run_end(const ContactPlan& plan, int begin) {
   return end;
 }
 
+// A point of `body` on a static surface that touches it now (the points
+// are read at the bodies' current poses: ContactPointPose::current).
+bool touches_now(const ContactPoint& p, int body, const ContactControl& control) {
+  return p.body == body && p.kind == ContactKind::static_world && p.distance_m <= control.touching_m;
+}
+
 }  // namespace
 
 void select_standing_soles(const Measurement& measured, std::span<const BodyPose> desired_poses,
@@ -31,7 +37,7 @@ void select_standing_soles(const Measurement& measured, std::span<const BodyPose
     int touching = 0;
     for (int k = 0; k < plan.found; ++k) {
       const ContactPoint& p = plan.points[static_cast<size_t>(k)];
-      if (p.body != body || p.kind != ContactKind::static_world) continue;
+      if (!touches_now(p, body, control)) continue;
       normal += p.normal_world;
       on_surface = p.point_world_m;
       friction = touching == 0 ? p.friction : std::min(friction, p.friction);
@@ -58,7 +64,7 @@ void select_standing_soles(const Measurement& measured, std::span<const BodyPose
     // the ankle) asks for a centre of pressure the contact cannot deliver.
     for (int k = 0, taken = 0; k < plan.found && taken < max_points_per_body; ++k) {
       const ContactPoint& p = plan.points[static_cast<size_t>(k)];
-      if (p.body != body || p.kind != ContactKind::static_world) continue;
+      if (!touches_now(p, body, control)) continue;
       plan.planned[static_cast<size_t>(plan.planned_count++)] = PlannedContact{body, p.point_world_m, normal, friction, Vec3(0.0)};
       ++taken;
     }

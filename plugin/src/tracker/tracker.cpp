@@ -164,10 +164,10 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   const ContactControl& c = s.contact;
   if (!(c.regularization > 0.0) || !(c.desired_contact_m >= 0.0) || !(c.still_m_s >= 0.0) ||
       !(c.max_sole_tilt_deg >= 0.0 && c.max_sole_tilt_deg < 90.0) || !(c.stance_rest_ticks >= 1.0) ||
-      !(c.load_ramp >= 0.0))
+      !(c.load_ramp >= 0.0) || !(c.touching_m >= 0.0 && std::isfinite(c.touching_m)))
     throw std::invalid_argument(
         "tracker: contact control needs regularization > 0, desired_contact_m >= 0, still_m_s >= 0, "
-        "max_sole_tilt_deg in [0, 90), stance_rest_ticks >= 1 and load_ramp >= 0");
+        "max_sole_tilt_deg in [0, 90), stance_rest_ticks >= 1, load_ramp >= 0 and a finite touching_m >= 0");
   sized(s.muscles.per_body, "muscles.per_body");
   for (double x : s.muscles.per_body)
     if (!(x >= 0.0 && x <= 1.0)) throw std::invalid_argument("tracker: muscle strengths must be in [0, 1]");
@@ -339,7 +339,11 @@ void Tracker::plan_contacts(const TrajectorySample& desired) {
   // The desired bodies' shapes: theta's (scale 1) or theta*'s (the simulated model's).
   const ContactModel& contact = *motion_->contact_model();
   const auto& desired_shapes = target_ == motion_->desired() ? contact.desired_geometry : contact.geometry;
-  plan->found = std::min(read_contact_points(world_, *colliders_, plan->points, motion_->options().contact.solve_within_m),
+  // At the bodies' poses now, not where the last step's collision detection
+  // found them: that was before the step moved the feet, and a point it saw
+  // touching may be lifted off now (docs/contact-control.md, "Which contacts").
+  plan->found = std::min(read_contact_points(world_, *colliders_, plan->points, motion_->options().contact.solve_within_m,
+                                             ContactPointPose::current),
                          ContactPlan::point_capacity);
   // The plan is made with Bullet's own velocities, not the paper's backward
   // differences (which the error measurement keeps): the contacts act on
