@@ -342,9 +342,11 @@ void Tracker::plan_contacts(const TrajectorySample& desired) {
   // At the bodies' poses now, not where the last step's collision detection
   // found them: that was before the step moved the feet, and a point it saw
   // touching may be lifted off now (docs/contact-control.md, "Which contacts").
-  plan->found = std::min(read_contact_points(world_, *colliders_, plan->points, motion_->options().contact.solve_within_m,
-                                             ContactPointPose::current),
-                         ContactPlan::point_capacity);
+  // The points within touching_m, where forces can be planned, and those
+  // the last step pushed at, whose impulses bound the load (step 4).
+  plan->found = std::min(
+      read_contact_points(world_, *colliders_, plan->points, control.touching_m, ContactPointPose::current),
+      ContactPlan::point_capacity);
   // The plan is made with Bullet's own velocities, not the paper's backward
   // differences (which the error measurement keeps): the contacts act on
   // Bullet's velocities, and a plan from velocities half a tick old asks
