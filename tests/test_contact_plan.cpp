@@ -1,0 +1,178 @@
+// The contact plan's rules (tracker/contact_plan.hpp), each on its own: which
+// feet stand (touching now, flat, the desired sole planted, still) and how a
+// foot's planned load is held near what the ground delivered. The whole
+// controller's tests (tests/test_contact_control.cpp) cannot see the
+// desired-sole rule (a simulated foot that follows a lifted desired one
+// leaves the ground by itself) nor the load ramp (a still pose's load is
+// delivered whatever the plan asks), so they are checked here directly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/measurement.hpp"
+#include "control/trajectory.hpp"
+#include "dynamics/kinematics.hpp"
+#include "math/rotation.hpp"
+#include "pdtrack/human.hpp"
+#include "pdtrack/tracked_motion.hpp"
+#include "synthetic_motion.hpp"
+#include "tracker/contact_model.hpp"
+#include "tracker/contact_plan.hpp"
+
+namespace pdtrack {
+namespace {
+
+std::shared_ptr<const TrackedMotion> standing_in_contact_mode() {
+  TrackedMotionOptions o;
+  o.contact.enabled = true;
+  return prepare_motion(test::still_motion(1.0), o);
+}
+
+// The still pose's first frame as measured and as desired, and Bullet's
+// points under the left sole's four corners (touching, on the fitted
+// floor's normal); the right foot has none.
+struct LeftSoleOnTheFloor {
+  std::shared_ptr<const TrackedMotion> motion = standing_in_contact_mode();
+  const Model& model = motion->simulated_model();
+  const ContactModel& contacts = *motion->contact_model();
+  Vec3 up = motion->floor().normal_world;
+  State state = motion->trajectory().state(0);
+  Measurement measured{model};
+  std::vector<BodyPose> desired = std::vector<BodyPose>(static_cast<size_t>(model.body_count()));
+  ContactPlan plan{model};
+  ContactControl control;
+
+  LeftSoleOnTheFloor() {
+    std::fill(state.velocity.begin(), state.velocity.end(), 0.0);
+    desire(0.0);
+    measure_now();
+  }
+  // The desired pose: the measured one with its root raised by `lift_m`.
+  void desire(double lift_m) {
+    State s = state;
+    s.root_position_world_m += lift_m * up;
+    forward_kinematics(motion->trajectory_model(), s, desired);
+  }
+  // Measures `state` and puts the left sole's corners in the plan's points
+  // (their normal tilted by `tilt_rad` about the world's x axis).
+  void measure_now(double tilt_rad = 0.0, double distance_m = 0.0) {
+    measure(model, state, VelocitySource::simulator, nullptr, 0.01, measured);
+    plan.found = 0;
+    for (const Vec3& corner : contacts.geometry[left_foot].sole_m) {
+      ContactPoint& p = plan.points[static_cast<size_t>(plan.found++)];
+      p.body = left_foot;
+      p.kind = ContactKind::static_world;
+      p.point_world_m = world_point(measured.poses[left_foot], corner);
+      p.normal_world = quat_from_rotation_vector(Vec3(tilt_rad, 0.0, 0.0)) * up;
+      p.distance_m = distance_m;
+      p.friction = 0.8;
+    }
+  }
+  int planned() {
+    select_standing_soles(measured, desired, contacts.geometry, contacts.desired_geometry, control, plan);
+    for (const PlannedContact& c : plan.active()) EXPECT_EQ(c.body, left_foot);
+    return plan.planned_count;
+  }
+};
+
+TEST(ContactPlan, AStandingSoleIsPlannedAtTheFourPointsWhereItTouches) {
+  LeftSoleOnTheFloor f;
+  ASSERT_EQ(f.planned(), 4);
+  for (int k = 0; k < 4; ++k) {
+    const PlannedContact& c = f.plan.planned[static_cast<size_t>(k)];
+    EXPECT_EQ(c.point_world_m, f.plan.points[static_cast<size_t>(k)].point_world_m);
+    EXPECT_NEAR(glm::dot(c.normal_world, f.up), 1.0, 1e-12);
+    EXPECT_EQ(c.friction, 0.8);
+    EXPECT_EQ(c.force_world_n, Vec3(0.0));
+  }
+}
+
+// The desired sole must be planted too: its lowest corner within
+// desired_contact_m (1 cm) of the surface. A foot that touches while the
+// capture's is lifted (a step starting) is left to the root.
+TEST(ContactPlan, ASoleWhoseDesiredSoleIsLiftedIsNotPlanned) {
+  LeftSoleOnTheFloor f;
+  f.desire(0.02);
+  EXPECT_EQ(f.planned(), 0);
+  f.desire(0.005);  // within the centimetre
+  EXPECT_EQ(f.planned(), 4);
+  f.desire(-0.02);  // the capture's sole below the floor is planted
+  EXPECT_EQ(f.planned(), 4);
+}
+
+// Touching now means within touching_m (0.25 mm) of the surface, on a
+// static object.
+TEST(ContactPlan, OnlyPointsTouchingAStaticSurfaceNowArePlanned) {
+  LeftSoleOnTheFloor f;
+  f.measure_now(0.0, 2e-4);
+  EXPECT_EQ(f.planned(), 4);
+  f.measure_now(0.0, 3e-4);
+  EXPECT_EQ(f.planned(), 0);
+  f.measure_now();
+  for (int k = 0; k < f.plan.found; ++k) f.plan.points[static_cast<size_t>(k)].kind = ContactKind::dynamic;
+  EXPECT_EQ(f.planned(), 0);
+}
+
+// Flat: the sole within max_sole_tilt_deg (5) of the surface's normal.
+TEST(ContactPlan, ASoleTiltedOnItsSurfaceIsNotPlanned) {
+  LeftSoleOnTheFloor f;
+  f.measure_now(glm::radians(4.0));
+  EXPECT_EQ(f.planned(), 4);
+  f.measure_now(glm::radians(8.0));
+  EXPECT_EQ(f.planned(), 0);
+  f.control.max_sole_tilt_deg = 10.0;
+  EXPECT_EQ(f.planned(), 4);
+}
+
+// Still: the sole's centre slower than still_m_s (0.3 m/s), whether it
+// slides or spins.
+TEST(ContactPlan, ASlidingOrSpinningSoleIsNotPlanned) {
+  LeftSoleOnTheFloor f;
+  const int slide = 3;  // the root's linear velocity, world frame
+  f.state.velocity[slide] = 0.25;
+  f.measure_now();
+  EXPECT_EQ(f.planned(), 4);
+  f.state.velocity[slide] = 0.35;
+  f.measure_now();
+  EXPECT_EQ(f.planned(), 0);
+  f.state.velocity[slide] = 0.0;
+  f.state.velocity[Model::dof_offset(left_foot)] = 10.0;  // the ankle turning the sole, rad/s
+  f.measure_now();
+  EXPECT_EQ(f.planned(), 0);
+}
+
+// Each foot's planned normal load is at most what its contacts delivered in
+// the last step plus load_ramp body weights; the forces keep their
+// directions, and the foot under its limit is left alone.
+TEST(ContactPlan, AFootsLoadRisesFromWhatTheGroundDeliveredByTheRampAtMost) {
+  const std::shared_ptr<const TrackedMotion> motion = standing_in_contact_mode();
+  ContactPlan plan(motion->simulated_model());
+  ContactControl control;
+  control.load_ramp = 0.5;
+  const double weight_n = 700.0, step_s = 0.01;
+  const Vec3 up(0.0, 1.0, 0.0);
+  // Left: four points asking 250 N each, slightly sideways; delivered 100 N.
+  // Right: two asking 150 N each; delivered nothing.
+  plan.planned_count = 0;
+  for (int k = 0; k < 4; ++k)
+    plan.planned[static_cast<size_t>(plan.planned_count++)] = PlannedContact{left_foot, Vec3(0.0), up, 0.8, Vec3(10.0, 250.0, 0.0)};
+  for (int k = 0; k < 2; ++k)
+    plan.planned[static_cast<size_t>(plan.planned_count++)] = PlannedContact{right_foot, Vec3(0.0), up, 0.8, Vec3(0.0, 150.0, 0.0)};
+  plan.found = 3;
+  plan.points[0] = ContactPoint{left_foot, -1, ContactKind::static_world, Vec3(0.0), up, 0.0, 0.6, 0.0, 0.8};
+  plan.points[1] = ContactPoint{left_foot, -1, ContactKind::static_world, Vec3(0.0), up, 0.0, 0.4, 0.0, 0.8};
+  plan.points[2] = ContactPoint{left_foot, 3, ContactKind::self, Vec3(0.0), up, 0.0, 5.0, 0.0, 0.8};  // not the ground
+  limit_to_delivered_load(control, weight_n, step_s, plan);
+  const double allowed_left_n = 100.0 + 0.5 * weight_n;  // 450 of the 1000 asked
+  for (int k = 0; k < 4; ++k) {
+    const Vec3& f = plan.planned[static_cast<size_t>(k)].force_world_n;
+    EXPECT_NEAR(f.y, allowed_left_n / 4, 1e-9);
+    EXPECT_NEAR(f.x, 10.0 * allowed_left_n / 1000.0, 1e-9);
+  }
+  for (int k = 4; k < 6; ++k) EXPECT_EQ(plan.planned[static_cast<size_t>(k)].force_world_n, Vec3(0.0, 150.0, 0.0));
+  EXPECT_NEAR(plan.last.total_force_n.y, allowed_left_n + 300.0, 1e-9);
+  EXPECT_NEAR(plan.last.total_force_n.x, 4 * 10.0 * allowed_left_n / 1000.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace pdtrack
