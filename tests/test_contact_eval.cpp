@@ -132,6 +132,15 @@ TEST(ContactEval, TheWalksFeetCarryItAtTheUnawareControllersTracking) {
     EXPECT_LT(residual, 62.0) << aware[k]["method"];
     EXPECT_LT(ratio, 1.3) << aware[k]["method"];
   }
+  // Beside them, what the capture itself asks of the root with forces at its
+  // own soles' corners within the plan's desired_contact_m of the floor
+  // (tracker/capture_residual.hpp): measured 0.96% of body weight, 6.5 N m.
+  const auto& capture = j["contact_aware"]["capture_residual"];
+  EXPECT_EQ(capture["within_m"].get<double>(), ContactControl{}.desired_contact_m);
+  EXPECT_NEAR(capture["residual_root_force_mean_pct_bw"].get<double>(), 0.96, 0.2);
+  EXPECT_NEAR(capture["residual_root_moment_mean_nm"].get<double>(), 6.5, 1.0);
+  EXPECT_EQ(capture["frames_without_contact"].get<int>(), 0);
+  EXPECT_NE(out.find("The capture's own residual"), std::string::npos) << out;
 }
 
 TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
