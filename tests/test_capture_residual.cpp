@@ -51,6 +51,26 @@ TEST(CaptureResidual, OnOneFootTheWeightOutsideItsSoleIsLeftToTheRoot) {
   EXPECT_NEAR(r.force_mean(), 0.0227, 0.004);   // measured 2.27%
 }
 
+// Held 10 cm above its floor for the second half (the floor is fitted to
+// the planted first half): those frames have no corner near the floor and
+// leave all of the weight to the root.
+TEST(CaptureResidual, AMotionInTheAirLeavesItsWeightToTheRoot) {
+  RetargetedMotion motion = test::still_motion(2.0);
+  const std::shared_ptr<const TrackedMotion> planted = in_contact_mode(motion);
+  const Vec3 up = planted->floor().normal_world;
+  for (size_t k = motion.frames.size() / 2; k < motion.frames.size(); ++k) motion.frames[k].root_position_world_m += 0.1 * up;
+  const std::shared_ptr<const TrackedMotion> prepared = in_contact_mode(motion);
+  const CaptureResidual r = capture_residual(*prepared, 0.01);
+  std::printf("half in the air: %d of %d frames without contact, residual %.1f%% of body weight\n",
+              r.frames_without_contact, r.frames(), 100 * r.force_mean());
+  EXPECT_NEAR(prepared->floor().offset_m, planted->floor().offset_m, 1e-3);
+  EXPECT_NEAR(r.frames_without_contact, r.frames() / 2, 2);
+  // A still pose in the air leaves its weight, one on its feet nothing (the
+  // mean holds the jump's two frames of finite-difference acceleration).
+  EXPECT_NEAR(r.force_percentile(0.75), 1.0, 1e-3);
+  EXPECT_LT(r.force_percentile(0.25), 2e-4);
+}
+
 TEST(CaptureResidual, RefusesBadInput) {
   EXPECT_THROW(capture_residual(*prepare_motion(test::still_motion(0.5)), 0.01), std::invalid_argument);  // isolated
   const std::shared_ptr<const TrackedMotion> m = in_contact_mode(test::still_motion(0.5));
