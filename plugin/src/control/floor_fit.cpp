@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "math/cholesky.hpp"
+#include "math/quantile.hpp"
 #include "pdtrack/human.hpp"
 
 namespace pdtrack {
@@ -16,14 +17,6 @@ constexpr int feet[2] = {left_foot, right_foot};
 
 Vec3 point_velocity(const BodyPose& pose, const BodyVelocity& v, const Vec3& p_world) {
   return v.origin_velocity_world + glm::cross(v.omega_world, p_world - pose.origin_world_m);
-}
-
-// The q-quantile of `values` (copied; q in [0, 1]).
-double quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-  return values[k];
 }
 
 // Frames where the points of `foot` given in its frame are all still and

@@ -7,6 +7,7 @@
 #include "control/contact_distribution.hpp"
 #include "control/trajectory.hpp"
 #include "dynamics/rnea.hpp"
+#include "math/quantile.hpp"
 #include "pdtrack/physics_world.hpp"
 #include "pdtrack/settings.hpp"
 #include "tracker/contact_model.hpp"
@@ -42,13 +43,7 @@ double CaptureResidual::force_mean() const {
   return frames() > 0 ? sum / frames() : 0.0;
 }
 
-double CaptureResidual::force_percentile(double q) const {
-  if (force_fraction_bw.empty()) return 0.0;
-  std::vector<float> sorted = force_fraction_bw;
-  const auto k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(sorted.size() - 1));
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(k), sorted.end());
-  return sorted[k];
-}
+double CaptureResidual::force_percentile(double q) const { return quantile(force_fraction_bw, q); }
 
 double CaptureResidual::force_max() const {
   return force_fraction_bw.empty() ? 0.0 : *std::max_element(force_fraction_bw.begin(), force_fraction_bw.end());

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "control/trajectory.hpp"
+#include "math/quantile.hpp"
 #include "pdtrack/human.hpp"
 #include "tracker/contact_model.hpp"
 
@@ -56,13 +57,7 @@ void ContactTotals::merge(const ContactTotals& o) {
   root_moment_max_nm = std::max(root_moment_max_nm, o.root_moment_max_nm);
 }
 
-double ContactTotals::root_force_percentile(double q) const {
-  if (root_force_samples.empty()) return 0.0;
-  std::vector<float> sorted = root_force_samples;
-  const auto k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(sorted.size() - 1));
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(k), sorted.end());
-  return sorted[k];
-}
+double ContactTotals::root_force_percentile(double q) const { return quantile(root_force_samples, q); }
 
 ContactMonitor::ContactMonitor(const Tracker& tracker)
     : points_(point_capacity),
