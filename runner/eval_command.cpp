@@ -109,9 +109,10 @@ int run(const Options& o) {
     print_timing(carried, aware.threads);
     // The capture's own residual, at the plan's rule for a planted desired sole.
     const double within_m = aware.settings.contact.desired_contact_m;
-    std::printf("\n%s", capture_residual_text(clips, carried.prepared, within_m).c_str());
+    const std::vector<CaptureResidual> capture = capture_residuals(clips, carried.prepared, within_m);
+    std::printf("\n%s", capture_residual_text(clips, capture, within_m).c_str());
     json["contact_aware"] = evaluation_json(clips, carried.aggregates, aware, carried.wall_s, carried.steps);
-    json["contact_aware"]["capture_residual"] = capture_residual_json(clips, carried.prepared, within_m);
+    json["contact_aware"]["capture_residual"] = capture_residual_json(clips, capture, within_m);
     write_error_files(o, clips, carried, "_contact_aware");
   }
   if (!o.json_file.empty()) write_text_file(o.json_file, json.dump(2) + "\n");

@@ -3,8 +3,6 @@
 #include <cstdio>
 #include <span>
 
-#include "tracker/capture_residual.hpp"
-
 namespace pdtrack::cli {
 namespace {
 
@@ -204,14 +202,6 @@ std::string contact_models_text(const std::vector<Clip>& clips,
 
 namespace {
 
-std::vector<CaptureResidual> capture_residuals(const std::vector<Clip>& clips,
-                                               const std::vector<std::shared_ptr<const TrackedMotion>>& prepared,
-                                               double within_m) {
-  std::vector<CaptureResidual> out;
-  for (size_t k = 0; k < clips.size(); ++k) out.push_back(capture_residual(*prepared[k], within_m));
-  return out;
-}
-
 std::string capture_row(const std::string& name, const CaptureResidual& r) {
   return "| " + name + " | " + std::to_string(r.frames()) + " | " +
          fmt("%.1f", 100 * r.force_mean()) + " / " + fmt("%.0f", 100 * r.force_percentile(0.95)) + " / " +
@@ -229,38 +219,44 @@ nlohmann::json capture_json(const CaptureResidual& r) {
           {"frames_without_contact", r.frames_without_contact}};
 }
 
+CaptureResidual all_of(const std::vector<CaptureResidual>& each) {
+  CaptureResidual all;
+  for (const CaptureResidual& r : each) all.add(r);
+  return all;
+}
+
 }  // namespace
 
-std::string capture_residual_text(const std::vector<Clip>& clips,
-                                  const std::vector<std::shared_ptr<const TrackedMotion>>& prepared, double within_m) {
-  const std::vector<CaptureResidual> each = capture_residuals(clips, prepared, within_m);
+std::vector<CaptureResidual> capture_residuals(const std::vector<Clip>& clips,
+                                               const std::vector<std::shared_ptr<const TrackedMotion>>& prepared,
+                                               double within_m) {
+  std::vector<CaptureResidual> out;
+  for (size_t k = 0; k < clips.size(); ++k) out.push_back(capture_residual(*prepared[k], within_m));
+  return out;
+}
+
+std::string capture_residual_text(const std::vector<Clip>& clips, const std::vector<CaptureResidual>& each,
+                                  double within_m) {
   std::string out = "The capture's own residual: what its desired motion asks of the root with forces at its own soles' "
                     "corners within " + fmt("%g", 100 * within_m) +
                     " cm of the floor (no controller: what one that tracked it exactly, the ground pushing at those corners only, would "
                     "still leave to the root):\n\n"
                     "| clip | frames | residual force mean / p95 / max, % BW | residual moment mean, N m | frames without a "
                     "corner that near, % |\n|---|---|---|---|---|\n";
-  CaptureResidual all;
-  for (size_t k = 0; k < clips.size(); ++k) {
-    out += capture_row(clips[k].name, each[k]);
-    all.add(each[k]);
-  }
-  if (clips.size() > 1) out += capture_row("all", all);
+  for (size_t k = 0; k < clips.size(); ++k) out += capture_row(clips[k].name, each[k]);
+  if (clips.size() > 1) out += capture_row("all", all_of(each));
   return out + "\n";
 }
 
-nlohmann::json capture_residual_json(const std::vector<Clip>& clips,
-                                     const std::vector<std::shared_ptr<const TrackedMotion>>& prepared, double within_m) {
-  const std::vector<CaptureResidual> each = capture_residuals(clips, prepared, within_m);
+nlohmann::json capture_residual_json(const std::vector<Clip>& clips, const std::vector<CaptureResidual>& each,
+                                     double within_m) {
   nlohmann::json per_clip = nlohmann::json::array();
-  CaptureResidual all;
   for (size_t k = 0; k < clips.size(); ++k) {
     nlohmann::json j = capture_json(each[k]);
     j["file"] = clips[k].motion.info.source_file.string();
     per_clip.push_back(j);
-    all.add(each[k]);
   }
-  nlohmann::json out = capture_json(all);
+  nlohmann::json out = capture_json(all_of(each));
   out["within_m"] = within_m;
   out["clips"] = per_clip;
   return out;

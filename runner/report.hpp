@@ -4,6 +4,7 @@
 #include <string>
 
 #include "evaluation.hpp"
+#include "tracker/capture_residual.hpp"
 
 namespace pdtrack::cli {
 
@@ -29,12 +30,16 @@ nlohmann::json contact_models_json(const std::vector<Clip>& clips,
 
 // What each clip's desired motion asks of the root with forces at its own
 // soles' corners within `within_m` of the floor (tracker/capture_residual.hpp),
-// and over all clips; `prepared` as above, its first scale's motions (the
-// capture's dynamics do not depend on the simulated model's scale).
-std::string capture_residual_text(const std::vector<Clip>& clips,
-                                  const std::vector<std::shared_ptr<const TrackedMotion>>& prepared, double within_m);
-nlohmann::json capture_residual_json(const std::vector<Clip>& clips,
-                                     const std::vector<std::shared_ptr<const TrackedMotion>>& prepared, double within_m);
+// one per clip; `prepared` as above, its first scale's motions (the
+// capture's dynamics do not depend on the simulated model's scale). As text
+// and JSON, each clip's and all clips' together.
+std::vector<CaptureResidual> capture_residuals(const std::vector<Clip>& clips,
+                                               const std::vector<std::shared_ptr<const TrackedMotion>>& prepared,
+                                               double within_m);
+std::string capture_residual_text(const std::vector<Clip>& clips, const std::vector<CaptureResidual>& each,
+                                  double within_m);
+nlohmann::json capture_residual_json(const std::vector<Clip>& clips, const std::vector<CaptureResidual>& each,
+                                     double within_m);
 
 nlohmann::json config_json(const EvaluationConfig& config);
 nlohmann::json stats_json(const ErrorStats& stats);

@@ -76,15 +76,10 @@ CaptureResidual capture_residual(const TrackedMotion& motion, double within_m) {
     const int count = corners_near_floor(*contact, s.poses, floor, within_m, friction, corners);
     if (count == 0) ++out.frames_without_contact;
     const std::span<PlannedContact> near = std::span(corners).first(static_cast<size_t>(count));
-    const Vec3 root_origin = s.poses[0].origin_world_m;
-    Vec3 moment_nm = block3(tau, 0), force_n = block3(tau, 3);
-    distribute_root_wrench(near, root_origin, moment_nm, force_n, ContactControl{}.regularization, distribution);
-    for (const PlannedContact& c : near) {
-      force_n -= c.force_world_n;
-      moment_nm -= glm::cross(c.point_world_m - root_origin, c.force_world_n);
-    }
-    out.force_fraction_bw.push_back(static_cast<float>(glm::length(force_n) / weight_n));
-    out.moment_sum_nm += glm::length(moment_nm);
+    const DistributionResult left = distribute_root_wrench(near, s.poses[0].origin_world_m, block3(tau, 0), block3(tau, 3),
+                                                           ContactControl{}.regularization, distribution);
+    out.force_fraction_bw.push_back(static_cast<float>(glm::length(left.residual_force_n) / weight_n));
+    out.moment_sum_nm += glm::length(left.residual_moment_nm);
   }
   return out;
 }
