@@ -19,9 +19,7 @@ namespace pdtrack {
 namespace {
 
 std::shared_ptr<const TrackedMotion> in_contact_mode(const RetargetedMotion& motion) {
-  TrackedMotionOptions o;
-  o.contact.enabled = true;
-  return prepare_motion(motion, o);
+  return prepare_motion(motion, test::contact_options());
 }
 
 // Standing still on both feet, the feet carry all of the weight (all but

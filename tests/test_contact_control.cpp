@@ -199,15 +199,10 @@ struct OnTheGround {
   Tracker tracker;
 
   OnTheGround(const RetargetedMotion& motion, bool aware, const ContactSolverSettings& solver = {})
-      : prepared(prepare_motion(motion, contact_mode())),
+      : prepared(prepare_motion(motion, test::contact_options())),
         tracker(grounded(world, *prepared, solver), prepared, aware_settings(aware)) {}
 
  private:
-  static TrackedMotionOptions contact_mode() {
-    TrackedMotionOptions o;
-    o.contact.enabled = true;
-    return o;
-  }
   // The ground goes in before the tracker places the character.
   static PhysicsWorld& grounded(PhysicsWorld& world, const TrackedMotion& motion, const ContactSolverSettings& solver) {
     world.set_ground(ground_on(motion.floor()));

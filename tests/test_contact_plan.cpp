@@ -16,6 +16,7 @@
 #include "pdtrack/human.hpp"
 #include "pdtrack/tracked_motion.hpp"
 #include "synthetic_motion.hpp"
+#include "test_support.hpp"
 #include "tracker/contact_model.hpp"
 #include "tracker/contact_plan.hpp"
 
@@ -23,9 +24,7 @@ namespace pdtrack {
 namespace {
 
 std::shared_ptr<const TrackedMotion> standing_in_contact_mode() {
-  TrackedMotionOptions o;
-  o.contact.enabled = true;
-  return prepare_motion(test::still_motion(1.0), o);
+  return prepare_motion(test::still_motion(1.0), test::contact_options());
 }
 
 // The still pose's first frame as measured and as desired, and Bullet's

@@ -26,13 +26,6 @@
 namespace pdtrack {
 namespace {
 
-TrackedMotionOptions contact_options(double scale = 1.0) {
-  TrackedMotionOptions o;
-  o.scale = scale;
-  o.contact.enabled = true;
-  return o;
-}
-
 // The deepest penetration of the character into static objects, and the
 // self contacts between bodies `a` and `b`, after the last step.
 struct ContactSummary {
@@ -114,7 +107,7 @@ TEST(CollisionGeometry, IsSlimmerThanTheSolidsAndFollowsTheScale) {
 // culling tests first, or a real contact would be dropped.
 TEST(CollisionGeometry, EveryShapeLiesInsideItsCollidersBoundingCapsule) {
   for (const double scale : {1.0, 1.1}) {
-    auto prepared = prepare_motion(test::synthetic_motion(1.0, 0.5), contact_options(scale));
+    auto prepared = prepare_motion(test::synthetic_motion(1.0, 0.5), test::contact_options(scale));
     PhysicsWorld world;
     Tracker tracker(world, prepared);
     const Model& model = tracker.character().model();
@@ -192,7 +185,7 @@ TEST(FloorFit, FindsTheSlopeOfAFloorWalkedOver) {
     const Vec3 step = axis.x > 0 ? Vec3(0, 0.5, 0) : Vec3(0.5, 0, 0);
     // Ten stances over 4.5 m: the level prior (1 cm a stance, 1 degree) keeps
     // 1% of the slope back, S / (S + (0.01 / tan 1 deg)^2) with S the stances' spread.
-    const TrackedMotion prepared(stances_on_a_slope(tilt, step, 10), contact_options());
+    const TrackedMotion prepared(stances_on_a_slope(tilt, step, 10), test::contact_options());
     const FloorFit f = prepared.floor();
     ASSERT_TRUE(f.fitted) << f.describe();
     EXPECT_NEAR(f.tilt_deg, 0.6, 0.012) << f.describe();
@@ -211,7 +204,7 @@ TEST(FloorFit, TakesASlopeAcrossTwoFixedStancesAsTheFeetsHeights) {
     s.root_position_world_m = tilt * s.root_position_world_m;
     s.rotation[0] = tilt * s.rotation[0];
   }
-  const FloorFit f = TrackedMotion(motion, contact_options()).floor();
+  const FloorFit f = TrackedMotion(motion, test::contact_options()).floor();
   ASSERT_TRUE(f.fitted) << f.describe();
   EXPECT_LT(f.tilt_deg, 0.3) << f.describe();
   // The left foot (-X) sits lower on that slope: its sole extended.
@@ -224,7 +217,7 @@ TEST(FloorFit, StandsBothFeetOfACaptureOnOnePlane) {
   MotionOptions mo;
   mo.end_s = 8.0;
   const RetargetedMotion motion = load_motion(test::shared_dir() / "mocap/cmu/02_05.bvh", mo);
-  const TrackedMotion prepared(motion, contact_options());
+  const TrackedMotion prepared(motion, test::contact_options());
   const FloorFit f = prepared.floor();
   ASSERT_TRUE(f.fitted) << f.describe();
   // Measured: tilt 1.0 deg, rms 0.86 cm, extensions -0.36 / +0.36 cm, lowest sole 2.2 cm below.
@@ -239,7 +232,7 @@ TEST(FloorFit, StandsBothFeetOfACaptureOnOnePlane) {
 TEST(SelfCollision, ParentChildAndRestOverlapsAreOffAndTheScanFindsTheMotionsOwnPenetrations) {
   // A synthetic swing large enough to bring limbs through each other.
   const RetargetedMotion motion = test::synthetic_motion(3.0, 1.2);
-  const TrackedMotion prepared(motion, contact_options());
+  const TrackedMotion prepared(motion, test::contact_options());
   int desired = 0, enabled = 0;
   for (const PairVerdict& v : prepared.self_collision_pairs()) {
     const bool adjacent = human_body_parent(v.body_b) == v.body_a;
@@ -263,7 +256,7 @@ TEST(SelfCollision, ParentChildAndRestOverlapsAreOffAndTheScanFindsTheMotionsOwn
 // by the user does: the filter acts in Bullet, not only in the report.
 TEST(SelfCollision, FilteredPairsNeverProduceContactsAndEnabledOnesDo) {
   const RetargetedMotion motion = test::synthetic_motion(3.0, 1.2);
-  const TrackedMotion scanned(motion, contact_options());
+  const TrackedMotion scanned(motion, test::contact_options());
   PairVerdict off{};
   for (const PairVerdict& v : scanned.self_collision_pairs())
     if (v.rule == PairRule::desired_motion && v.frames_penetrating > off.frames_penetrating) off = v;
@@ -288,8 +281,8 @@ TEST(SelfCollision, FilteredPairsNeverProduceContactsAndEnabledOnesDo) {
     EXPECT_EQ(tracker.status().divergence_events, 0);
     return contacts;
   };
-  EXPECT_EQ(self_contacts_of_pair(contact_options()), 0);
-  TrackedMotionOptions enabled = contact_options();
+  EXPECT_EQ(self_contacts_of_pair(test::contact_options()), 0);
+  TrackedMotionOptions enabled = test::contact_options();
   enabled.contact.enable_pairs = {{off.body_a, off.body_b}};
   EXPECT_GT(self_contacts_of_pair(enabled), 0);
 }
@@ -301,7 +294,7 @@ TEST(SelfCollision, EnablingAParentChildPairIsRefusedNamingThePair) {
   const RetargetedMotion motion = test::still_motion(0.5);
   for (const std::pair<int, int>& pair : {std::pair<int, int>{left_thigh, left_shank}, {left_shank, left_thigh}})
     for (bool self_collision : {true, false}) {
-      TrackedMotionOptions o = contact_options();
+      TrackedMotionOptions o = test::contact_options();
       o.contact.self_collision = self_collision;
       o.contact.enable_pairs = {pair};
       try {
@@ -314,7 +307,7 @@ TEST(SelfCollision, EnablingAParentChildPairIsRefusedNamingThePair) {
         EXPECT_NE(what.find("parent and its child"), std::string::npos) << what;
       }
     }
-  TrackedMotionOptions o = contact_options();
+  TrackedMotionOptions o = test::contact_options();
   o.contact.enable_pairs = {{left_thigh, right_thigh}};
   const TrackedMotion allowed(motion, o);
   const PairVerdict* thighs = nullptr;
@@ -326,7 +319,7 @@ TEST(SelfCollision, EnablingAParentChildPairIsRefusedNamingThePair) {
 
 TEST(ContactMode, AStandingCharacterStaysOnTheGroundWithoutSinking) {
   const RetargetedMotion motion = test::still_motion(3.0);
-  auto prepared = prepare_motion(motion, contact_options());
+  auto prepared = prepare_motion(motion, test::contact_options());
   PhysicsWorld world;
   world.set_ground(ground_on(prepared->floor()));
   Tracker tracker(world, prepared);
@@ -362,7 +355,7 @@ TEST(ContactMode, ACaptureTracksOnItsFloorWithPenetrationUnderOneCentimetre) {
   mo.end_s = 6.0;
   const RetargetedMotion motion = load_motion(test::shared_dir() / "mocap/cmu/02_05.bvh", mo);
   for (double scale : {1.0, 1.1}) {
-    auto prepared = prepare_motion(motion, contact_options(scale));
+    auto prepared = prepare_motion(motion, test::contact_options(scale));
     PhysicsWorld world;
     world.set_ground(ground_on(prepared->floor()));
     Tracker tracker(world, prepared);
@@ -390,7 +383,7 @@ TEST(ContactMode, ACaptureTracksOnItsFloorWithPenetrationUnderOneCentimetre) {
 
 TEST(ContactMode, ABallThrownAtTheHeadDeflectsItAndTheCharacterReturnsToTheClip) {
   const RetargetedMotion motion = test::still_motion(4.0);
-  auto prepared = prepare_motion(motion, contact_options());
+  auto prepared = prepare_motion(motion, test::contact_options());
   PhysicsWorld world;
   world.set_ground(ground_on(prepared->floor()));
   Tracker tracker(world, prepared);
@@ -419,7 +412,7 @@ TEST(ContactMode, ABallThrownAtTheHeadDeflectsItAndTheCharacterReturnsToTheClip)
 // collision detection must still stop it there.
 TEST(ContactMode, AFastProjectileDoesNotTunnelThroughALimb) {
   const RetargetedMotion motion = test::still_motion(1.0);
-  auto prepared = prepare_motion(motion, contact_options());
+  auto prepared = prepare_motion(motion, test::contact_options());
   PhysicsWorld world;
   Tracker tracker(world, prepared);
   std::vector<BodyPose> poses(18);
@@ -441,7 +434,7 @@ TEST(ContactMode, AFastProjectileDoesNotTunnelThroughALimb) {
 
 TEST(ContactMode, ABoxDroppedOnTheShouldersComesToRestOrFallsOffWithoutDivergence) {
   const RetargetedMotion motion = test::still_motion(4.0);
-  auto prepared = prepare_motion(motion, contact_options());
+  auto prepared = prepare_motion(motion, test::contact_options());
   PhysicsWorld world;
   world.set_ground(ground_on(prepared->floor()));
   Tracker tracker(world, prepared);
@@ -490,7 +483,7 @@ TEST(ContactMode, APileUpOfPropsInjectsLittleEnergy) {
 TEST(ContactMode, RerunsAreBitIdentical) {
   const RetargetedMotion motion = test::synthetic_motion(2.0, 0.8);
   auto run = [&] {
-    auto prepared = prepare_motion(motion, contact_options(1.1));
+    auto prepared = prepare_motion(motion, test::contact_options(1.1));
     PhysicsWorld world;
     world.set_ground(ground_on(prepared->floor()));
     Tracker tracker(world, prepared);
@@ -512,7 +505,7 @@ TEST(ContactMode, RerunsAreBitIdentical) {
 TEST(GameWorld, TheContactCullingInstalledOnAGameWorldSkipsApartPairsAndLosesNoContact) {
   // The swing's own deepest pair enabled, so that the character touches itself.
   const RetargetedMotion motion = test::synthetic_motion(2.0, 1.2);
-  TrackedMotionOptions options = contact_options();
+  TrackedMotionOptions options = test::contact_options();
   PairVerdict deepest{};
   const TrackedMotion scanned(motion, options);  // named: a temporary would die before the loop
   for (const PairVerdict& v : scanned.self_collision_pairs())

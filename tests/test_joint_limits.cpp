@@ -143,12 +143,6 @@ TEST(JointLimits, EachRangeLiesWhereAnatomyPutsIt) {
 
 // ---- A limp character on the ground ----
 
-TrackedMotionOptions contact_options() {
-  TrackedMotionOptions o;
-  o.contact.enabled = true;
-  return o;
-}
-
 // The knee's hyperextension (rad, > 0 when the shank is turned forwards of
 // the thigh's line, the backwards fold) from the world poses alone.
 double knee_hyperextension_rad(const BodyPose& thigh, const BodyPose& shank) {
@@ -182,7 +176,7 @@ struct Limp {
 // Killed and pushed at the thorax at 0.3 s on the still clip's floor: it
 // falls limp and lies there.
 LimpRun run_limp(const Limp& sc) {
-  TrackedMotionOptions options = contact_options();
+  TrackedMotionOptions options = test::contact_options();
   auto prepared = prepare_motion(test::still_motion(sc.duration_s + 1.0), options);
   PhysicsWorld world;
   world.set_ground(ground_on(prepared->floor()));
@@ -292,7 +286,7 @@ TEST(JointLimits, LimpRerunsAreBitIdentical) {
 TEST(JointLimits, AreOffWhileTracking) {
   std::vector<BodyPose> final_poses[2];
   for (int on = 0; on < 2; ++on) {
-    auto prepared = prepare_motion(test::still_motion(3.0), contact_options());
+    auto prepared = prepare_motion(test::still_motion(3.0), test::contact_options());
     PhysicsWorld world;
     world.set_ground(ground_on(prepared->floor()));
     TrackerSettings settings;
@@ -326,7 +320,7 @@ TrackerStatus lie_dead(bool limits, double seconds, Ground::Shape shape = Ground
   RetargetedMotion motion = load_motion(default_motion_file());
   motion.frames.resize(static_cast<size_t>(std::lround((seconds + 1.0) * 100.0)), motion.frames.front());
   for (State& f : motion.frames) f = motion.frames.front();
-  TrackedMotionOptions o = contact_options();
+  TrackedMotionOptions o = test::contact_options();
   auto prepared = prepare_motion(motion, o);
   PhysicsWorld world;
   Ground ground = ground_on(prepared->floor());
@@ -435,7 +429,7 @@ namespace {
 // correction (the solver's ERP, at most 1 rad/s) is the one part that can
 // add energy, and it is measured here.
 TEST(JointLimits, InjectNoEnergy) {
-  auto prepared = prepare_motion(test::still_motion(3.0), contact_options());
+  auto prepared = prepare_motion(test::still_motion(3.0), test::contact_options());
   PhysicsWorld world;
   TrackerSettings settings;
   settings.recovery.dead_damping_per_s = 0.0;

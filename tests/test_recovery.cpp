@@ -221,12 +221,6 @@ TEST(MuscleStrength, ScalesEachBodysPdGainsAndLeavesTheRoot) {
 
 // ---- The tracker: pushes, falls, get-ups ----
 
-TrackedMotionOptions contact_options() {
-  TrackedMotionOptions o;
-  o.contact.enabled = true;
-  return o;
-}
-
 struct Timeline {
   std::vector<RecoveryState> states;  // per tick
   std::vector<StateChange> changes;
@@ -279,7 +273,7 @@ Timeline run(const Scenario& sc) {
     f.root_position_world_m = yaw * f.root_position_world_m + sc.clip_offset_m;
     f.rotation[0] = yaw * f.rotation[0];
   }
-  auto prepared = prepare_motion(motion, contact_options());
+  auto prepared = prepare_motion(motion, test::contact_options());
   PhysicsWorld world;
   world.set_ground(ground_on(prepared->floor()));
   TrackerSettings settings;
@@ -451,7 +445,7 @@ ThrowRun the_worst_throw(double off_tracking_limit_rad_s) {
   mo.start_s = 0.1;  // the runner's BVH default
   RetargetedMotion motion = load_motion(test::shared_dir() / "mocap/cmu/02_01.bvh", mo);
   if (motion.frames.size() > 601) motion.frames.resize(601);  // the study's first 6 s
-  auto prepared = prepare_motion(motion, contact_options());
+  auto prepared = prepare_motion(motion, test::contact_options());
   PhysicsWorld world;
   world.set_ground(ground_on(prepared->floor()));
   TrackerSettings settings;
@@ -510,7 +504,7 @@ TEST(Recovery, AKnockedDownBodyIsHeldToTheRagdollSpinAndNeverThrown) {
 // tables are unchanged by the ragdoll's), off tracking the lower one holds.
 TEST(Recovery, TheRagdollSpinLimitHoldsOffTrackingOnly) {
   for (const RecoveryState state : {RecoveryState::tracking, RecoveryState::unpinned, RecoveryState::dead}) {
-    auto prepared = prepare_motion(test::still_motion(2.0), contact_options());
+    auto prepared = prepare_motion(test::still_motion(2.0), test::contact_options());
     PhysicsWorld world;
     world.set_ground(ground_on(prepared->floor()));
     Tracker tracker(world, prepared, TrackerSettings{});

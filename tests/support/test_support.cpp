@@ -72,4 +72,11 @@ Model default_human(double scale) {
   return build_human_model(s, default_skeleton(s), scale);
 }
 
+TrackedMotionOptions contact_options(double scale) {
+  TrackedMotionOptions o;
+  o.scale = scale;
+  o.contact.enabled = true;
+  return o;
+}
+
 }  // namespace pdtrack::test

@@ -6,6 +6,7 @@
 
 #include "pdtrack/model.hpp"
 #include "pdtrack/state.hpp"
+#include "pdtrack/tracked_motion.hpp"
 
 namespace pdtrack::test {
 
@@ -36,5 +37,8 @@ std::vector<double> random_vector(int n, std::mt19937_64& rng, double magnitude)
 
 // The default 18-body human at the given scale.
 Model default_human(double scale = 1.0);
+
+// Motion options in contact mode (everything else the defaults), at `scale`.
+TrackedMotionOptions contact_options(double scale = 1.0);
 
 }  // namespace pdtrack::test
