@@ -108,6 +108,7 @@ TEST(CollisionGeometry, IsSlimmerThanTheSolidsAndFollowsTheScale) {
 TEST(CollisionGeometry, EveryShapeLiesInsideItsCollidersBoundingCapsule) {
   for (const double scale : {1.0, 1.1}) {
     auto prepared = prepare_motion(test::synthetic_motion(1.0, 0.5), test::contact_options(scale));
+    ASSERT_EQ(prepared->same_dimensions(), scale == 1.0) << scale;  // each scale really is tried
     PhysicsWorld world;
     Tracker tracker(world, prepared);
     const Model& model = tracker.character().model();
@@ -356,6 +357,7 @@ TEST(ContactMode, ACaptureTracksOnItsFloorWithPenetrationUnderOneCentimetre) {
   const RetargetedMotion motion = load_motion(test::shared_dir() / "mocap/cmu/02_05.bvh", mo);
   for (double scale : {1.0, 1.1}) {
     auto prepared = prepare_motion(motion, test::contact_options(scale));
+    ASSERT_EQ(prepared->same_dimensions(), scale == 1.0) << scale;  // each scale really is tried
     PhysicsWorld world;
     world.set_ground(ground_on(prepared->floor()));
     Tracker tracker(world, prepared);
