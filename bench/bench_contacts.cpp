@@ -112,7 +112,7 @@ void BM_ContactDistribution(benchmark::State& st) {
   const Vec3 root(0.0, 0.05, 0.95);
   for (auto _ : st) {
     const DistributionResult r =
-        distribute_root_wrench(contacts, root, Vec3(3.0, -2.0, 0.5), Vec3(15.0, -8.0, 790.0), 1e-3, w);
+        distribute_root_wrench(contacts, root, Vec3(3.0, -2.0, 0.5), Vec3(15.0, -8.0, 790.0), 1e-3, ConeCut{}, w);
     benchmark::DoNotOptimize(r);
   }
   st.counters["points"] = static_cast<double>(contacts.size());

@@ -309,7 +309,8 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"solver_iterations", c.solver.iterations},
           {"solver_warm_start", c.solver.warm_start},
           {"max_angular_speed_rad_s", c.settings.max_angular_speed_rad_s},
-          {"max_sole_tilt_deg", c.settings.contact.max_sole_tilt_deg}};
+          {"max_sole_tilt_deg", c.settings.contact.max_sole_tilt_deg},
+          {"min_sink_fraction", c.settings.contact.min_sink_fraction}};
 }
 
 nlohmann::json stats_json(const ErrorStats& s) {

@@ -138,7 +138,7 @@ TEST(ContactDistribution, SuppliesAFeasibleWrenchInsideTheConesAndLeavesTheRestA
                                    contact(17, Vec3(0.1, -0.05, 0)), contact(17, Vec3(0.1, 0.15, 0))};
   const Vec3 root(0.0, 0.05, 1.0);
   const Vec3 weight(0.0, 0.0, 785.0);  // 80 kg, standing over the support
-  DistributionResult r = distribute_root_wrench(c, root, Vec3(0.0), weight, 1e-3, w);
+  DistributionResult r = distribute_root_wrench(c, root, Vec3(0.0), weight, 1e-3, ConeCut{}, w);
   // Exact but for the regularisation's pull towards small forces (eps |lambda|: 0.05 N measured).
   EXPECT_LT(glm::length(r.residual_force_n), 0.1);
   EXPECT_LT(glm::length(r.residual_moment_nm), 0.1);
@@ -150,17 +150,17 @@ TEST(ContactDistribution, SuppliesAFeasibleWrenchInsideTheConesAndLeavesTheRestA
     EXPECT_GT(p.force_world_n.z, 100.0);  // the load is spread, no point idle
   }
   // A pull (the root needs the body lifted down) cannot be supplied: all residual.
-  r = distribute_root_wrench(c, root, Vec3(0.0), -weight, 1e-3, w);
+  r = distribute_root_wrench(c, root, Vec3(0.0), -weight, 1e-3, ConeCut{}, w);
   for (const PlannedContact& p : c) EXPECT_EQ(p.force_world_n, Vec3(0.0));
   EXPECT_NEAR(r.residual_force_n.z, -785.0, 1e-9);
   // A sideways push beyond the friction: what the cones allow (least
   // squares may press down harder than the weight to get more friction), the rest residual.
-  r = distribute_root_wrench(c, root, Vec3(0.0), Vec3(2000.0, 0.0, 785.0), 1e-3, w);
+  r = distribute_root_wrench(c, root, Vec3(0.0), Vec3(2000.0, 0.0, 785.0), 1e-3, ConeCut{}, w);
   EXPECT_GT(r.residual_force_n.x, 500.0);
   EXPECT_LE(std::abs(r.total_force_n.x), 0.8 * r.total_force_n.z + 1e-6);
   for (const PlannedContact& p : c) EXPECT_LE(std::abs(p.force_world_n.x), 0.8 * p.force_world_n.z + 1e-9);
   // No contact: nothing planned, everything residual.
-  r = distribute_root_wrench({}, root, Vec3(1.0, 2.0, 3.0), weight, 1e-3, w);
+  r = distribute_root_wrench({}, root, Vec3(1.0, 2.0, 3.0), weight, 1e-3, ConeCut{}, w);
   EXPECT_EQ(r.residual_force_n, weight);
   EXPECT_EQ(r.residual_moment_nm, Vec3(1.0, 2.0, 3.0));
 }

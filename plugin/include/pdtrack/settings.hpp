@@ -149,6 +149,16 @@ struct ContactControl {
   // A body's planned load grows by at most this fraction of the body weight
   // a tick beyond what the ground delivered to it in the last step.
   double load_ramp = 1.0;
+  // Plan only forces the ground cannot refuse: pushed along its planned
+  // force alone, each point must still sink into the surface at at least
+  // min_sink_fraction of the rate a push straight along the normal sinks
+  // it (the point's inverse inertia, dynamics/contact_inertia.hpp). A force
+  // that would let the point lift off when removed (a large friction force
+  // at one point of a light foot) is one Bullet's solver can answer with
+  // no force at all, and the ankle's torque, computed for it, turns the foot
+  // over (docs/contact-control.md, "Forces the ground cannot refuse").
+  // Negative: off, the full friction pyramids.
+  double min_sink_fraction = 0.0;
 };
 
 // ---- Live: a tracker's settings, changed at any tick ----

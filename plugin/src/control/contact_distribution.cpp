@@ -15,6 +15,18 @@ void tangents(const Vec3& n, Vec3& t1, Vec3& t2) {
   t2 = glm::cross(n, t1);
 }
 
+// Edge u's friction coefficient: mu, or less where pushing along
+// n + mu u would no longer sink the point (n . A (n + mu u) below
+// min_sink_fraction n . A n; A symmetric, so n . A d = (A n) . d).
+double edge_friction(const PlannedContact& c, double mu, const Vec3& u, int k, const ConeCut& cut) {
+  if (static_cast<size_t>(k) >= cut.response_to_normal.size()) return mu;
+  const Vec3& s = cut.response_to_normal[static_cast<size_t>(k)];
+  const double sink = glm::dot(s, c.normal_world), along = glm::dot(s, u);
+  if (!(sink > 0.0)) return 0.0;  // A is positive definite: only round-off or a bad input gets here
+  if (along >= 0.0) return mu;
+  return std::min(mu, (1.0 - cut.min_sink_fraction) * sink / -along);
+}
+
 }  // namespace
 
 ContactDistributionWorkspace::ContactDistributionWorkspace(int max_contacts)
@@ -25,7 +37,7 @@ ContactDistributionWorkspace::ContactDistributionWorkspace(int max_contacts)
 
 DistributionResult distribute_root_wrench(std::span<PlannedContact> contacts, const Vec3& origin,
                                           const Vec3& moment, const Vec3& force, double regularization,
-                                          ContactDistributionWorkspace& w) {
+                                          const ConeCut& cut, ContactDistributionWorkspace& w) {
   const int k_count = std::min(static_cast<int>(contacts.size()), w.max_contacts_);
   for (PlannedContact& c : contacts) c.force_world_n = Vec3(0.0);
   DistributionResult out;
@@ -36,8 +48,9 @@ DistributionResult distribute_root_wrench(std::span<PlannedContact> contacts, co
       Vec3 t1, t2;
       tangents(c.normal_world, t1, t2);
       const double mu = std::max(c.friction, 0.0);
-      const Vec3 d[edges] = {c.normal_world + mu * t1, c.normal_world - mu * t1, c.normal_world + mu * t2,
-                             c.normal_world - mu * t2};
+      const Vec3 u[edges] = {t1, -t1, t2, -t2};
+      Vec3 d[edges];
+      for (int e = 0; e < edges; ++e) d[e] = c.normal_world + edge_friction(c, mu, u[e], k, cut) * u[e];
       const Vec3 lever = c.point_world_m - origin;
       for (int e = 0; e < edges; ++e) {
         double* column = &w.A_[static_cast<size_t>(6 * (edges * k + e))];

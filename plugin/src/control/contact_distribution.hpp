@@ -16,6 +16,19 @@
 
 namespace pdtrack {
 
+// The pyramids cut to forces the ground cannot refuse (docs/contact-control.md,
+// "Forces the ground cannot refuse"): per contact, `response_to_normal` =
+// A n, the point's acceleration per newton pushed along its normal
+// (dynamics/contact_inertia.hpp). An edge d then keeps its friction only as
+// far as n . A d >= min_sink_fraction n . A n: pushed along any planned
+// direction, the point still sinks into the surface, so that a contact
+// that delivered nothing would let it sink, and must push. Empty: the
+// full pyramids.
+struct ConeCut {
+  std::span<const Vec3> response_to_normal;
+  double min_sink_fraction = 0.0;
+};
+
 struct DistributionResult {
   Vec3 residual_moment_nm = Vec3(0.0);  // about the root's origin, world frame
   Vec3 residual_force_n = Vec3(0.0);
@@ -30,7 +43,8 @@ class ContactDistributionWorkspace {
 
  private:
   friend DistributionResult distribute_root_wrench(std::span<PlannedContact>, const Vec3&, const Vec3&,
-                                                         const Vec3&, double, ContactDistributionWorkspace&);
+                                                         const Vec3&, double, const ConeCut&,
+                                                         ContactDistributionWorkspace&);
   int max_contacts_;
   std::vector<double> A_, lambda_;
   NnlsWorkspace nnls_;
@@ -41,6 +55,7 @@ class ContactDistributionWorkspace {
 // generalised force, about its origin `root_origin_world_m`.
 DistributionResult distribute_root_wrench(std::span<PlannedContact> contacts, const Vec3& root_origin_world_m,
                                           const Vec3& root_moment_nm, const Vec3& root_force_n,
-                                          double regularization, ContactDistributionWorkspace& workspace);
+                                          double regularization, const ConeCut& cut,
+                                          ContactDistributionWorkspace& workspace);
 
 }  // namespace pdtrack

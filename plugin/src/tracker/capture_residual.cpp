@@ -77,7 +77,7 @@ CaptureResidual capture_residual(const TrackedMotion& motion, double within_m) {
     if (count == 0) ++out.frames_without_contact;
     const std::span<PlannedContact> near = std::span(corners).first(static_cast<size_t>(count));
     const DistributionResult left = distribute_root_wrench(near, s.poses[0].origin_world_m, block3(tau, 0), block3(tau, 3),
-                                                           ContactControl{}.regularization, distribution);
+                                                           ContactControl{}.regularization, ConeCut{}, distribution);
     out.force_fraction_bw.push_back(static_cast<float>(glm::length(left.residual_force_n) / weight_n));
     out.moment_sum_nm += glm::length(left.residual_moment_nm);
   }

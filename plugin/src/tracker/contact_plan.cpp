@@ -71,6 +71,21 @@ void select_standing_soles(const Measurement& measured, std::span<const BodyPose
   }
 }
 
+ConeCut unrefusable_cones(const Model& model, const ContactControl& control, ContactPlan& plan) {
+  if (control.min_sink_fraction < 0.0 || plan.planned_count == 0) return ConeCut{};
+  const std::span<Vec3> out(plan.response_to_normal.data(), static_cast<size_t>(plan.planned_count));
+  if (!factor_contact_inertia(model, plan.physical.state, plan.inertia)) {
+    // Never expected (H is positive definite); no friction then, only normal pushes.
+    std::fill(out.begin(), out.end(), Vec3(0.0));
+  } else {
+    for (size_t k = 0; k < out.size(); ++k) {
+      const PlannedContact& c = plan.planned[k];
+      out[k] = point_inverse_inertia(model, plan.physical.poses, plan.inertia, c.body, c.point_world_m) * c.normal_world;
+    }
+  }
+  return ConeCut{out, control.min_sink_fraction};
+}
+
 // A landing foot is loaded over a few ticks rather than at once, and a plan
 // the ground is not delivering is not raised further.
 void limit_to_delivered_load(const ContactControl& control, double weight_n, double step_s, ContactPlan& plan) {

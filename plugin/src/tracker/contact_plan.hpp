@@ -6,7 +6,8 @@
 //      points where Bullet touches them now (why: docs/contact-control.md);
 //   2. nothing for other bodies (hands, knees: the root carries them);
 //   3. (the tracker) the stance constraint and the root's required wrench,
-//      then distribute_root_wrench (control/contact_distribution.hpp);
+//      each point's cone cut to forces the ground cannot refuse, then
+//      distribute_root_wrench (control/contact_distribution.hpp);
 //   4. each body's load held near what the ground delivered last step;
 //   5. the planned forces as body wrenches for the RNEA with external forces.
 // Buffers are sized once (no allocation per tick).
@@ -15,6 +16,7 @@
 
 #include "control/contact_distribution.hpp"
 #include "control/measurement.hpp"
+#include "dynamics/contact_inertia.hpp"
 #include "dynamics/rnea.hpp"
 #include "model/collision_geometry.hpp"
 #include "pdtrack/settings.hpp"
@@ -33,9 +35,15 @@ struct ContactPlan {
   DistributionResult last;
   std::vector<double> qdd;  // the commanded accelerations, the standing points held
   Measurement physical;     // the measured state with Bullet's velocities
+  ContactInertiaWorkspace inertia;
+  std::vector<Vec3> response_to_normal = std::vector<Vec3>(plan_capacity);  // per planned point: A n
 
   explicit ContactPlan(const Model& m)
-      : rnea(m), wrenches(static_cast<size_t>(m.body_count())), qdd(static_cast<size_t>(m.dof())), physical(m) {}
+      : rnea(m),
+        wrenches(static_cast<size_t>(m.body_count())),
+        qdd(static_cast<size_t>(m.dof())),
+        physical(m),
+        inertia(m) {}
   std::span<PlannedContact> active() { return {planned.data(), static_cast<size_t>(planned_count)}; }
   void clear() {
     planned_count = 0;
@@ -54,6 +62,12 @@ inline constexpr int max_points_per_body = 6;
 void select_standing_soles(const Measurement& measured, std::span<const BodyPose> desired_poses,
                            std::span<const CollisionGeometry> shapes, std::span<const CollisionGeometry> desired_shapes,
                            const ContactControl& control, ContactPlan& plan);
+
+// Step 3's cut: each planned point's A n at the measured state (the
+// point's acceleration per newton along its normal), so that the
+// distribution plans only forces the ground cannot refuse. Empty when
+// control.min_sink_fraction < 0 (off) or nothing is planned.
+ConeCut unrefusable_cones(const Model& model, const ContactControl& control, ContactPlan& plan);
 
 // Step 4: a body's planned normal load is at most what its contacts' impulses
 // delivered in the last step plus `control.load_ramp` body weights.

@@ -164,10 +164,12 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   const ContactControl& c = s.contact;
   if (!(c.regularization > 0.0) || !(c.desired_contact_m >= 0.0) || !(c.still_m_s >= 0.0) ||
       !(c.max_sole_tilt_deg >= 0.0 && c.max_sole_tilt_deg < 90.0) || !(c.stance_rest_ticks >= 1.0) ||
-      !(c.load_ramp >= 0.0) || !(c.touching_m >= 0.0 && std::isfinite(c.touching_m)))
+      !(c.load_ramp >= 0.0) || !(c.touching_m >= 0.0 && std::isfinite(c.touching_m)) ||
+      !(c.min_sink_fraction < 1.0))
     throw std::invalid_argument(
         "tracker: contact control needs regularization > 0, desired_contact_m >= 0, still_m_s >= 0, "
-        "max_sole_tilt_deg in [0, 90), stance_rest_ticks >= 1, load_ramp >= 0 and a finite touching_m >= 0");
+        "max_sole_tilt_deg in [0, 90), stance_rest_ticks >= 1, load_ramp >= 0, a finite touching_m >= 0 and "
+        "min_sink_fraction < 1");
   sized(s.muscles.per_body, "muscles.per_body");
   for (double x : s.muscles.per_body)
     if (!(x >= 0.0 && x <= 1.0)) throw std::invalid_argument("tracker: muscle strengths must be in [0, 1]");
@@ -361,8 +363,9 @@ void Tracker::plan_contacts(const TrajectorySample& desired) {
   constrain_contact_accelerations(model, plan->physical, plan->active(), 1.0 / (control.stance_rest_ticks * step_s),
                                   plan->qdd);
   if (plan->planned_count > 0) rnea(model, plan->physical.state, plan->qdd, plan->rnea, w.tau);
+  const ConeCut cut = unrefusable_cones(model, control, *plan);
   plan->last = distribute_root_wrench(plan->active(), plan->physical.poses[0].origin_world_m, block3(w.tau, 0),
-                                      block3(w.tau, 3), control.regularization, plan->distribution);
+                                      block3(w.tau, 3), control.regularization, cut, plan->distribution);
   const double weight_n = model.total_mass_kg() * glm::length(model.gravity_world());
   limit_to_delivered_load(control, weight_n, step_s, *plan);
   planned_body_wrenches(plan->physical, *plan);
