@@ -42,7 +42,7 @@ class ContactInertiaWorkspace {
 // positive definite) when a pivot is not positive or not finite.
 bool factor_contact_inertia(const Model& model, const State& state, ContactInertiaWorkspace& workspace);
 
-// A at `point_world_m` on `body` (> 0), for the state last factored;
+// A at `point_world_m` on `body` (the root too), for the state last factored;
 // `poses`: that state's body poses (forward kinematics).
 Mat3 point_inverse_inertia(const Model& model, std::span<const BodyPose> poses,
                            const ContactInertiaWorkspace& workspace, int body, const Vec3& point_world_m);

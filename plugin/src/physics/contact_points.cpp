@@ -41,6 +41,13 @@ int read_contact_points(const btCollisionWorld& world, const CharacterColliders&
         on_a = a->getWorldTransform() * p.m_localPointA;
         on_b = b->getWorldTransform() * p.m_localPointB;
         distance = (on_a - on_b).dot(p.m_normalWorldOnB);
+        // What the coming step's refreshContactPoints keeps: it drops a point
+        // farther off than the breaking threshold, or whose two ends have
+        // slid apart along the surface by more than it (a loaded toe whose
+        // anchor on the ground stayed where it was made while the foot crept).
+        const btScalar limit = manifold->getContactBreakingThreshold();
+        const btVector3 slid = on_b - (on_a - p.m_normalWorldOnB * distance);
+        if (distance > limit || slid.length2() > limit * limit) continue;
       }
       if (!(distance < touch_m || p.getAppliedImpulse() > 0.0)) continue;
       if (found < static_cast<int>(out.size())) {

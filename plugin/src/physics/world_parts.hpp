@@ -26,19 +26,10 @@ struct OwnedBody {
 // point per step, so a sole that lands flat is held at one point for its
 // first ticks and the ground cannot put its centre of pressure anywhere else
 // (the contact-aware controller plans at the touching points:
-// docs/contact-control.md). And on every step: by default (3 perturbations
-// while the manifold has fewer than 3 points) a manifold holding a stale
-// point a few millimetres off keeps the perturbations off, and a loaded
-// point that is not the deepest vertex is never re-found: its anchor on the
-// ground stays where it was made while the foot creeps, and once the drift
-// passes the contact breaking threshold (4.4 mm for a foot) Bullet drops
-// it, loaded, at the start of a step (measured: docs/contact-control.md,
-// "Forces the ground cannot refuse"). A manifold holds at most 4 points,
-// so a threshold of 5 perturbs always, and each step's touching vertices
-// replace the cached ones, re-anchored.
+// docs/contact-control.md). setPlaneConvexMultipointIterations' defaults:
+// 3 perturbations while the manifold has fewer than 3 points.
 struct CollisionConfiguration : btDefaultCollisionConfiguration {
-  static constexpr int perturbations = 3, perturb_below_points = 5;
-  CollisionConfiguration() { setPlaneConvexMultipointIterations(perturbations, perturb_below_points); }
+  CollisionConfiguration() { setPlaneConvexMultipointIterations(); }
 };
 
 struct PhysicsWorld::Parts {
