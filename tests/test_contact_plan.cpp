@@ -7,7 +7,9 @@
 // delivered whatever the plan asks), so they are checked here directly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "control/measurement.hpp"
 #include "control/trajectory.hpp"
@@ -18,6 +20,7 @@
 #include "synthetic_motion.hpp"
 #include "test_support.hpp"
 #include "tracker/contact_model.hpp"
+#include "dynamics/contact_inertia.hpp"
 #include "tracker/contact_plan.hpp"
 
 namespace pdtrack {
@@ -171,6 +174,66 @@ TEST(ContactPlan, AFootsLoadRisesFromWhatTheGroundDeliveredByTheRampAtMost) {
   for (int k = 4; k < 6; ++k) EXPECT_EQ(plan.planned[static_cast<size_t>(k)].force_world_n, Vec3(0.0, 150.0, 0.0));
   EXPECT_NEAR(plan.last.total_force_n.y, allowed_left_n + 300.0, 1e-9);
   EXPECT_NEAR(plan.last.total_force_n.x, 4 * 10.0 * allowed_left_n / 1000.0, 1e-9);
+}
+
+// The cones hold only forces the ground cannot refuse. A foot pitched 1
+// rad at the ankle, the knee bent 0.4 rad, planned at a toe corner: there
+// a friction force along one of the pyramid's edges past 0.62 of the normal
+// force would let the corner lift if the ground delivered nothing
+// (n . A f < 0, A the point's inverse inertia), so that edge is cut back
+// to where it no longer does (min_sink_fraction 0) and the root keeps the
+// rest; friction the other way presses the corner down and is planned in
+// full. (On the flat standing sole no edge of any corner lifts below 1.4.)
+TEST(ContactPlan, ItsConesHoldOnlyForcesTheGroundCannotRefuse) {
+  LeftSoleOnTheFloor f;
+  f.state.rotation[left_foot] = f.state.rotation[left_foot] * quat_from_rotation_vector(Vec3(1.0, 0.0, 0.0));
+  f.state.rotation[left_shank] = f.state.rotation[left_shank] * quat_from_rotation_vector(Vec3(0.4, 0.0, 0.0));
+  measure(f.model, f.state, VelocitySource::simulator, nullptr, 0.01, f.plan.physical);
+  const auto& corners = f.contacts.geometry[left_foot].sole_m;  // the toe's outer corner: farthest forward, then +x
+  const auto toe = std::max_element(corners.begin(), corners.end(),
+                                    [](const Vec3& a, const Vec3& b) { return a.z < b.z || (a.z == b.z && a.x < b.x); });
+  const Vec3 n = f.up, point = world_point(f.plan.physical.poses[left_foot], *toe);
+  f.plan.planned[0] = PlannedContact{left_foot, point, n, 0.8, Vec3(0.0)};
+  f.plan.planned_count = 1;
+  const ConeCut cut = unrefusable_cones(f.model, f.control, f.plan);
+  ASSERT_EQ(cut.response_to_normal.size(), 1u);
+  EXPECT_EQ(cut.min_sink_fraction, f.control.min_sink_fraction);
+  ContactInertiaWorkspace inertia(f.model);
+  ASSERT_TRUE(factor_contact_inertia(f.model, f.plan.physical.state, inertia));
+  const Vec3 s = point_inverse_inertia(f.model, f.plan.physical.poses, inertia, left_foot, point) * n;
+  EXPECT_LT(glm::length(cut.response_to_normal[0] - s), 1e-9 * glm::length(s));
+  // The pyramid's edge axes (n = +z: the world's x and y); friction along `lifting` lifts the corner soonest.
+  Vec3 lifting(0.0);
+  for (const Vec3 u : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)})
+    if (glm::dot(s, u) < glm::dot(s, lifting)) lifting = u;
+  ASSERT_NEAR(glm::dot(n, Vec3(0, 0, 1)), 1.0, 1e-12);
+  const double refusable_above = glm::dot(s, n) / -glm::dot(s, lifting);
+  std::printf("A n = (%.2f %.2f %.2f) m/s^2 per N: friction past %.2f of the normal force lifts the corner\n", s.x, s.y,
+              s.z, refusable_above);
+  ASSERT_LT(refusable_above, 0.7);  // a real case: inside the 0.8 cone, below the 0.75 asked next
+  const Vec3 root = f.plan.physical.poses[0].origin_world_m;
+  auto plan_for = [&](const Vec3& wanted_n, const ConeCut& with) {
+    const Vec3 moment = glm::cross(point - root, wanted_n);  // what the corner alone supplies exactly
+    const DistributionResult r = distribute_root_wrench(f.plan.active(), root, moment, wanted_n, 1e-3, with, f.plan.distribution);
+    return std::pair{f.plan.planned[0].force_world_n, r};
+  };
+  const Vec3 wanted = 600.0 * n + 0.75 * 600.0 * lifting;
+  const auto [full, full_r] = plan_for(wanted, ConeCut{});
+  EXPECT_LT(glm::length(full_r.residual_force_n), 2.0);
+  EXPECT_LT(glm::dot(s, full), 0.0);  // the full pyramid plans a force the ground can refuse
+  const auto [kept, kept_r] = plan_for(wanted, cut);
+  std::printf("asked (%.0f %.0f %.0f) N; the full pyramid plans (%.0f %.0f %.0f), the cut one (%.0f %.0f %.0f), the root keeping %.0f N\n",
+              wanted.x, wanted.y, wanted.z, full.x, full.y, full.z, kept.x, kept.y, kept.z, glm::length(kept_r.residual_force_n));
+  EXPECT_GE(glm::dot(s, kept), -1e-9 * glm::length(s) * glm::length(kept));
+  // Measured: (0, 396, 642) N, the root keeping 68 N of the friction refused.
+  EXPECT_NEAR(glm::dot(kept, n), 642.0, 10.0);
+  EXPECT_NEAR(glm::length(kept_r.residual_force_n), 68.0, 10.0);
+  const Vec3 pressing = 600.0 * n - 0.75 * 600.0 * lifting;
+  const auto [other, other_r] = plan_for(pressing, cut);
+  EXPECT_LT(glm::length(other_r.residual_force_n), 2.0);  // planned in full
+  EXPECT_LT(glm::length(other - pressing), 2.0);
+  f.control.min_sink_fraction = -1.0;  // off: the full pyramids
+  EXPECT_TRUE(unrefusable_cones(f.model, f.control, f.plan).response_to_normal.empty());
 }
 
 }  // namespace
