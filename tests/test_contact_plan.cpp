@@ -232,6 +232,11 @@ TEST(ContactPlan, ItsConesHoldOnlyForcesTheGroundCannotRefuse) {
   const auto [other, other_r] = plan_for(pressing, cut);
   EXPECT_LT(glm::length(other_r.residual_force_n), 2.0);  // planned in full
   EXPECT_LT(glm::length(other - pressing), 2.0);
+  // A margin: pushed along any planned force the corner sinks at half its rate under a normal push, or more.
+  f.control.min_sink_fraction = 0.5;
+  const auto [margin, margin_r] = plan_for(wanted, unrefusable_cones(f.model, f.control, f.plan));
+  EXPECT_GE(glm::dot(s, margin), 0.5 * glm::dot(s, n) * glm::dot(margin, n) * (1.0 - 1e-9));
+  EXPECT_LT(glm::dot(s, margin), 0.6 * glm::dot(s, n) * glm::dot(margin, n));  // and no more cut than that
   f.control.min_sink_fraction = -1.0;  // off: the full pyramids
   EXPECT_TRUE(unrefusable_cones(f.model, f.control, f.plan).response_to_normal.empty());
 }
