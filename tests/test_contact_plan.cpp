@@ -22,6 +22,13 @@
 #include "tracker/contact_model.hpp"
 #include "dynamics/contact_inertia.hpp"
 #include "tracker/contact_plan.hpp"
+#include "pdtrack/bullet_character.hpp"
+#include "pdtrack/physics_world.hpp"
+#include "physics/character_colliders.hpp"
+#include "physics/contact_points.hpp"
+
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 namespace pdtrack {
 namespace {
@@ -239,6 +246,56 @@ TEST(ContactPlan, ItsConesHoldOnlyForcesTheGroundCannotRefuse) {
   EXPECT_LT(glm::dot(s, margin), 0.6 * glm::dot(s, n) * glm::dot(margin, n));  // and no more cut than that
   f.control.min_sink_fraction = -1.0;  // off: the full pyramids
   EXPECT_TRUE(unrefusable_cones(f.model, f.control, f.plan).response_to_normal.empty());
+}
+
+// The contact points at the bodies' current poses are the ones Bullet's
+// coming collision detection keeps: its refresh (refreshContactPoints)
+// drops a point whose two ends have slid apart along the surface by more
+// than the contact breaking threshold (4.4 mm for a foot), as a loaded toe
+// creeping under its old anchor on the ground does, and a plan there asks
+// a force from a point that is not in the step's contact set. A standing
+// character moved sideways by 0, 3 and 6 mm between steps: read at the
+// current poses, the points are exactly those Bullet's refresh then keeps.
+TEST(ContactPlan, TheContactPointsNowAreThoseBulletsComingRefreshKeeps) {
+  const std::shared_ptr<const TrackedMotion> motion = standing_in_contact_mode();
+  const ContactModel& contact = *motion->contact_model();
+  for (const double slide_m : {0.0, 0.003, 0.006}) {
+    PhysicsWorld world(0.01, motion->options().gravity_world_m_s2);
+    world.set_ground(ground_on(motion->floor()));
+    BulletCharacter character(motion->simulated_model());
+    character.add_to(world.bullet());
+    CharacterColliders colliders(character, world.bullet(), contact.geometry, contact.self_collision,
+                                 motion->options().contact);
+    State s = motion->trajectory().state(0);
+    std::fill(s.velocity.begin(), s.velocity.end(), 0.0);
+    s.root_position_world_m -= 0.0005 * motion->floor().normal_world;  // the soles half a millimetre in
+    character.set_state(s);
+    world.step();
+    State moved;
+    character.read_state(moved);
+    moved.root_position_world_m.x += slide_m;
+    character.set_state(moved);
+    std::vector<ContactPoint> now(64), kept(64);
+    const int n_now = read_contact_points(world.bullet(), colliders, now, 0.01, ContactPointPose::current);
+    btDispatcher* dispatcher = world.bullet().getDispatcher();
+    for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+      btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      manifold->refreshContactPoints(manifold->getBody0()->getWorldTransform(), manifold->getBody1()->getWorldTransform());
+    }
+    const int n_kept = read_contact_points(world.bullet(), colliders, kept, 0.01, ContactPointPose::as_detected);
+    int on_feet = 0;
+    for (int k = 0; k < n_kept; ++k) on_feet += kept[static_cast<size_t>(k)].body == left_foot || kept[static_cast<size_t>(k)].body == right_foot;
+    std::printf("moved %.0f mm: %d points now, %d kept by Bullet's refresh (%d on the feet)\n", 1000 * slide_m, n_now,
+                n_kept, on_feet);
+    ASSERT_EQ(n_now, n_kept) << slide_m;
+    for (int k = 0; k < n_now; ++k) {
+      EXPECT_EQ(now[static_cast<size_t>(k)].body, kept[static_cast<size_t>(k)].body);
+      EXPECT_LT(glm::length(now[static_cast<size_t>(k)].point_world_m - kept[static_cast<size_t>(k)].point_world_m), 1e-12);
+      EXPECT_NEAR(now[static_cast<size_t>(k)].distance_m, kept[static_cast<size_t>(k)].distance_m, 1e-12);
+    }
+    if (slide_m == 0.0) EXPECT_GE(on_feet, 4);
+    if (slide_m > 0.005) EXPECT_EQ(on_feet, 0);
+  }
 }
 
 }  // namespace
