@@ -254,12 +254,13 @@ TEST(ContactPlan, ItsConesHoldOnlyForcesTheGroundCannotRefuse) {
 // than the contact breaking threshold (4.4 mm for a foot), as a loaded toe
 // creeping under its old anchor on the ground does, and a plan there asks
 // a force from a point that is not in the step's contact set. A standing
-// character moved sideways by 0, 3 and 6 mm between steps: read at the
+// character moved sideways by 0, 3 and 6 mm between steps, and by 4 mm
+// while sunk 2 mm (the slide is measured along the surface): read at the
 // current poses, the points are exactly those Bullet's refresh then keeps.
 TEST(ContactPlan, TheContactPointsNowAreThoseBulletsComingRefreshKeeps) {
   const std::shared_ptr<const TrackedMotion> motion = standing_in_contact_mode();
   const ContactModel& contact = *motion->contact_model();
-  for (const double slide_m : {0.0, 0.003, 0.006}) {
+  for (const auto [slide_m, sink_m] : {std::pair{0.0, 0.0}, {0.003, 0.0}, {0.004, 0.002}, {0.006, 0.0}}) {
     PhysicsWorld world(0.01, motion->options().gravity_world_m_s2);
     world.set_ground(ground_on(motion->floor()));
     BulletCharacter character(motion->simulated_model());
@@ -274,6 +275,7 @@ TEST(ContactPlan, TheContactPointsNowAreThoseBulletsComingRefreshKeeps) {
     State moved;
     character.read_state(moved);
     moved.root_position_world_m.x += slide_m;
+    moved.root_position_world_m -= sink_m * motion->floor().normal_world;
     character.set_state(moved);
     std::vector<ContactPoint> now(64), kept(64);
     const int n_now = read_contact_points(world.bullet(), colliders, now, 0.01, ContactPointPose::current);
@@ -293,7 +295,7 @@ TEST(ContactPlan, TheContactPointsNowAreThoseBulletsComingRefreshKeeps) {
       EXPECT_LT(glm::length(now[static_cast<size_t>(k)].point_world_m - kept[static_cast<size_t>(k)].point_world_m), 1e-12);
       EXPECT_NEAR(now[static_cast<size_t>(k)].distance_m, kept[static_cast<size_t>(k)].distance_m, 1e-12);
     }
-    if (slide_m == 0.0) EXPECT_GE(on_feet, 4);
+    if (slide_m < 0.005) EXPECT_GE(on_feet, 4);
     if (slide_m > 0.005) EXPECT_EQ(on_feet, 0);
   }
 }
