@@ -103,7 +103,7 @@ TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
 // solver iterations, the 5 deg flat-sole rule): the feet carry about half
 // the weight, and every method tracks within 1.3x of the contact-unaware
 // controller on the same floor (the tracking goal). Measured:
-// residual 45.7 / 53.7 / 59.8% of body weight, ratio 1.12 / 1.09 / 1.23
+// residual 45.4 / 60.8 / 59.8% of body weight, ratio 1.12 / 1.13 / 1.23
 // (Local, World, Linear Compensation). Planning at the contact points as
 // the last collision detection left them, before the step moved the feet
 // (ContactPointPose::as_detected), and at points up to 1 mm off the ground
@@ -141,6 +141,42 @@ TEST(ContactEval, TheWalksFeetCarryItAtTheUnawareControllersTracking) {
   EXPECT_NEAR(capture["residual_root_moment_mean_nm"].get<double>(), 6.5, 1.0);
   EXPECT_EQ(capture["frames_without_contact"].get<int>(), 0);
   EXPECT_NE(out.find("The capture's own residual"), std::string::npos) << out;
+}
+
+// The 8 CMU clips (low-passed, the defaults): every method tracks within
+// 1.3x of the contact-unaware controller on the same floor (the issue's
+// goal). Measured: residual 65.0 / 65.7 / 72.3% of body weight, ratio
+// 1.10 / 1.07 / 1.08 (Local, World, Linear Compensation). Before the plan
+// kept to the points Bullet's coming refresh keeps and to forces the
+// ground cannot refuse, a foot the ground refused turned over on five of
+// the clips: 69.4 / 75.7 / 75.8% at 1.49 / 1.61 / 1.42x
+// (docs/contact-control.md, "Forces the ground cannot refuse").
+TEST(ContactEval, OnTheCmuClipsEveryMethodTracksWithin13xOfTheUnawareController) {
+  PDTRACK_REQUIRE_SHARED();
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_cmu_aware.json";
+  int status = 0;
+  const std::string out = run_cli("eval " + (test::shared_dir() / "mocap/cmu").string() +
+                                      " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 --force "
+                                      "--json " + json.string() + " 2>&1",
+                                  status);
+  ASSERT_EQ(status, 0) << out;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& unaware = j["contact_mode"]["results"];
+  const auto& aware = j["contact_aware"]["results"];
+  ASSERT_EQ(aware.size(), 3u);
+  const double residual_below[3] = {67.0, 68.0, 74.5};
+  for (size_t k = 0; k < aware.size(); ++k) {
+    const double residual = aware[k]["contact"]["residual_root_force_mean_pct_bw"].get<double>();
+    const double ratio =
+        aware[k]["all"]["mean_angular_deg"].get<double>() / unaware[k]["all"]["mean_angular_deg"].get<double>();
+    std::printf("%s: residual %.1f%% of body weight, tracking %.2fx the unaware controller's\n",
+                aware[k]["method"].get<std::string>().c_str(), residual, ratio);
+    EXPECT_LT(residual, residual_below[k]) << aware[k]["method"];
+    EXPECT_LT(ratio, 1.3) << aware[k]["method"];
+  }
+  for (const int n : divergence_counts(out)) EXPECT_EQ(n, 0) << out;
+  EXPECT_EQ(j["contact_aware"]["config"]["min_sink_fraction"].get<double>(), ContactControl{}.min_sink_fraction);
 }
 
 TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
