@@ -13,6 +13,8 @@
 
 #include "bench_support.hpp"
 #include "control/contact_distribution.hpp"
+#include "dynamics/contact_inertia.hpp"
+#include "dynamics/kinematics.hpp"
 #include "pdtrack/tracker.hpp"
 
 namespace pdtrack::bench {
@@ -118,6 +120,34 @@ void BM_ContactDistribution(benchmark::State& st) {
   st.counters["points"] = static_cast<double>(contacts.size());
 }
 BENCHMARK(BM_ContactDistribution);
+
+// The cones' cut to forces the ground cannot refuse (tracker/contact_plan.hpp
+// unrefusable_cones): H(q) and its LTL factor, then each of eight points'
+// inverse inertia under the feet, at realistic states.
+void BM_ContactConeCut(benchmark::State& st) {
+  const Model model = default_human();
+  constexpr size_t pool_size = 64;
+  const auto inputs = realistic_inputs(model, static_cast<int>(pool_size));
+  ContactInertiaWorkspace w(model);
+  std::vector<BodyPose> poses(static_cast<size_t>(model.body_count()));
+  std::vector<std::vector<BodyPose>> pool_poses(pool_size, poses);
+  for (size_t k = 0; k < pool_size; ++k) forward_kinematics(model, inputs[k].state, pool_poses[k]);
+  size_t k = 0;
+  for (auto _ : st) {
+    const size_t i = k++ & (pool_size - 1);
+    benchmark::DoNotOptimize(factor_contact_inertia(model, inputs[i].state, w));
+    Vec3 sum(0.0);
+    for (const int foot : {14, 17})
+      for (int c = 0; c < 4; ++c) {
+        const BodyPose& p = pool_poses[i][static_cast<size_t>(foot)];
+        const Vec3 at = p.origin_world_m + p.world_from_body * Vec3(0.03 * (c % 2 ? 1 : -1), -0.08, c < 2 ? 0.2 : -0.05);
+        sum += point_inverse_inertia(model, pool_poses[i], w, foot, at) * Vec3(0, 0, 1);
+      }
+    benchmark::DoNotOptimize(sum);
+  }
+  st.counters["points"] = 8;
+}
+BENCHMARK(BM_ContactConeCut);
 
 // N characters, 3 m apart (they never touch), on one ground.
 void BM_ContactCharactersOnOneGround(benchmark::State& st) {

@@ -23,73 +23,89 @@ Mat3 transposed_jacobian_rows(const Quat& world_from_joint, const Vec3& arm_m, b
 }  // namespace
 
 ContactInertiaWorkspace::ContactInertiaWorkspace(const Model& model)
-    : mass_(model), L_(static_cast<size_t>(model.dof() * model.dof())), lambda_(static_cast<size_t>(model.dof())) {
+    : mass_(model),
+      H_(static_cast<size_t>(model.dof() * model.dof())),
+      row_(static_cast<size_t>(model.dof())),
+      depth_(static_cast<size_t>(model.dof())) {
   // The root's six coordinates are a chain of their own; each joint's three
   // hang below its parent body's last one. LTL needs a parent's coordinates
   // before its children's.
-  for (int d = 0; d < 6; ++d) lambda_[static_cast<size_t>(d)] = d - 1;
+  const int n = model.dof();
+  std::vector<int> lambda(static_cast<size_t>(n));
+  for (int d = 0; d < 6; ++d) lambda[static_cast<size_t>(d)] = d - 1;
   for (int i = 1; i < model.body_count(); ++i) {
     const int p = model.parent(i);
     if (p < 0 || p >= i) throw std::invalid_argument("contact inertia: a body's parent must come before it");
     const int o = Model::dof_offset(i);
-    lambda_[static_cast<size_t>(o)] = p == 0 ? 5 : Model::dof_offset(p) + 2;
-    lambda_[static_cast<size_t>(o + 1)] = o;
-    lambda_[static_cast<size_t>(o + 2)] = o + 1;
+    lambda[static_cast<size_t>(o)] = p == 0 ? 5 : Model::dof_offset(p) + 2;
+    lambda[static_cast<size_t>(o + 1)] = o;
+    lambda[static_cast<size_t>(o + 2)] = o + 1;
   }
+  int offset = 0;
+  for (int k = 0; k < n; ++k) {
+    row_[static_cast<size_t>(k)] = offset;
+    int d = 0;
+    for (int i = lambda[static_cast<size_t>(k)]; i >= 0; i = lambda[static_cast<size_t>(i)]) ancestors_.push_back(i), ++d;
+    ancestors_.push_back(-1);  // pads the row to L_'s length
+    depth_[static_cast<size_t>(k)] = d;
+    offset += d + 1;
+  }
+  L_.resize(static_cast<size_t>(offset));
 }
 
 bool factor_contact_inertia(const Model& model, const State& state, ContactInertiaWorkspace& w) {
-  mass_matrix(model, state, w.mass_, w.L_);
+  mass_matrix(model, state, w.mass_, w.H_);
   const int n = model.dof();
-  auto at = [&](int r, int c) -> double& { return w.L_[static_cast<size_t>(r * n + c)]; };
-  auto parent = [&](int d) { return w.lambda_[static_cast<size_t>(d)]; };
-  // RBDA Table 6.3: from the leaves up; only ancestors' entries are touched.
+  for (int k = 0; k < n; ++k) {
+    double* r = &w.L_[static_cast<size_t>(w.row_[static_cast<size_t>(k)])];
+    const int* up = &w.ancestors_[static_cast<size_t>(w.row_[static_cast<size_t>(k)])];
+    r[0] = w.H_[static_cast<size_t>(k * n + k)];
+    for (int a = 0; a < w.depth_[static_cast<size_t>(k)]; ++a) r[1 + a] = w.H_[static_cast<size_t>(k * n + up[a])];
+  }
+  // RBDA Table 6.3, from the leaves up; only ancestors' entries are touched.
+  // Row k's ancestors from its a-th on are ancestor i = up[a]'s row: so
+  // H_ij -= L_ki L_kj is a contiguous update of row i.
   for (int k = n - 1; k >= 0; --k) {
-    const double pivot = at(k, k);
-    if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
-    const double d = std::sqrt(pivot);
-    at(k, k) = d;
-    for (int i = parent(k); i >= 0; i = parent(i)) at(k, i) /= d;
-    for (int i = parent(k); i >= 0; i = parent(i))
-      for (int j = i; j >= 0; j = parent(j)) at(i, j) -= at(k, i) * at(k, j);
+    double* r = &w.L_[static_cast<size_t>(w.row_[static_cast<size_t>(k)])];
+    const int* up = &w.ancestors_[static_cast<size_t>(w.row_[static_cast<size_t>(k)])];
+    const int d = w.depth_[static_cast<size_t>(k)];
+    if (!(r[0] > 0.0) || !std::isfinite(r[0])) return false;
+    r[0] = std::sqrt(r[0]);
+    for (int a = 1; a <= d; ++a) r[a] /= r[0];
+    for (int a = 0; a < d; ++a) {
+      double* ri = &w.L_[static_cast<size_t>(w.row_[static_cast<size_t>(up[a])])];
+      const double f = r[1 + a];
+      for (int b = a; b < d; ++b) ri[b - a] -= f * r[1 + b];
+    }
   }
   return true;
 }
 
 Mat3 point_inverse_inertia(const Model& model, std::span<const BodyPose> poses, const ContactInertiaWorkspace& w,
                            int body, const Vec3& point_world_m) {
-  const int n = model.dof();
-  auto at = [&](int r, int c) { return w.L_[static_cast<size_t>(r * n + c)]; };
-  // The chain's coordinates, leaf first: J^T's non-zero rows.
+  // The chain's coordinates, leaf first: J^T's non-zero rows, in the order
+  // of the leaf coordinate's ancestors.
   constexpr int max_chain_dof = 6 + 3 * 16;
-  std::array<int, max_chain_dof> dofs{};
-  std::array<Vec3, max_chain_dof> z{};  // row d of Z (as J^T's row, then solved in place)
+  std::array<Vec3, max_chain_dof> z{};  // row a of Z (as J^T's row, then solved in place)
   int count = 0;
   for (int i = body; i > 0 && count + 3 <= max_chain_dof; i = model.parent(i)) {
     const Mat3 rows = transposed_jacobian_rows(poses[static_cast<size_t>(i)].world_from_body,
                                                point_world_m - poses[static_cast<size_t>(i)].origin_world_m, false);
-    for (int c = 2; c >= 0; --c) {
-      dofs[static_cast<size_t>(count)] = Model::dof_offset(i) + c;
-      z[static_cast<size_t>(count++)] = Vec3(rows[0][c], rows[1][c], rows[2][c]);
-    }
+    for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(rows[0][c], rows[1][c], rows[2][c]);
   }
   if (count + 6 > max_chain_dof) throw std::invalid_argument("contact inertia: the chain is too deep");
   const Mat3 root_rows = transposed_jacobian_rows(Quat(1, 0, 0, 0), point_world_m - poses[0].origin_world_m, true);
-  for (int c = 2; c >= 0; --c) {  // linear, then angular, leaf-first order
-    dofs[static_cast<size_t>(count)] = 3 + c;
-    z[static_cast<size_t>(count++)] = Vec3(c == 0, c == 1, c == 2);
-  }
-  for (int c = 2; c >= 0; --c) {
-    dofs[static_cast<size_t>(count)] = c;
-    z[static_cast<size_t>(count++)] = Vec3(root_rows[0][c], root_rows[1][c], root_rows[2][c]);
-  }
+  for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(c == 0, c == 1, c == 2);  // linear
+  for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(root_rows[0][c], root_rows[1][c], root_rows[2][c]);
   // L^T Z = J^T on the chain, leaf to root: z_k = b_k / L_kk, then each
-  // ancestor i loses L_ki z_k. The chain is closed under parents, so its
-  // entries are all the k-th coordinate's ancestors.
-  for (int a = 0; a < count; ++a) {
-    const int k = dofs[static_cast<size_t>(a)];
-    z[static_cast<size_t>(a)] /= at(k, k);
-    for (int b = a + 1; b < count; ++b) z[static_cast<size_t>(b)] -= at(k, dofs[static_cast<size_t>(b)]) * z[static_cast<size_t>(a)];
+  // ancestor (the chain's later entries, in the row's order) loses L_ki z_k.
+  const int leaf = body > 0 ? Model::dof_offset(body) + 2 : 5;
+  for (int a = 0, k = leaf; a < count; ++a) {
+    const double* r = &w.L_[static_cast<size_t>(w.row_[static_cast<size_t>(k)])];
+    const int d = w.depth_[static_cast<size_t>(k)];
+    z[static_cast<size_t>(a)] /= r[0];
+    for (int b = 0; b < d; ++b) z[static_cast<size_t>(a + 1 + b)] -= r[1 + b] * z[static_cast<size_t>(a)];
+    k = d > 0 ? w.ancestors_[static_cast<size_t>(w.row_[static_cast<size_t>(k)])] : -1;
   }
   Mat3 A(0.0);
   for (int a = 0; a < count; ++a) A += glm::outerProduct(z[static_cast<size_t>(a)], z[static_cast<size_t>(a)]);

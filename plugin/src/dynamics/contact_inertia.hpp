@@ -34,8 +34,13 @@ class ContactInertiaWorkspace {
   friend Mat3 point_inverse_inertia(const Model&, std::span<const BodyPose>, const ContactInertiaWorkspace&, int,
                                     const Vec3&);
   MassMatrixWorkspace mass_;
-  std::vector<double> L_;    // dof x dof, row-major: H, then its factor in the lower triangle
-  std::vector<int> lambda_;  // each coordinate's parent coordinate (-1: none), RBDA's expanded parent array
+  std::vector<double> H_;  // dof x dof, row-major
+  // L by rows, each coordinate k's packed: L_kk, then L_ki for its ancestors
+  // i nearest first (RBDA's expanded parent array, lambda), which are all
+  // the non-zeros of row k; row_[k] is where row k starts in both arrays.
+  std::vector<double> L_;
+  std::vector<int> ancestors_;  // per row: its ancestors, nearest first (one fewer entry than L_'s row)
+  std::vector<int> row_, depth_;
 };
 
 // H(q) and its LTL factor, once per state. False (never expected: H is
