@@ -190,7 +190,7 @@ TEST(ContactPlan, AFootsLoadRisesFromWhatTheGroundDeliveredByTheRampAtMost) {
 // (n . A f < 0, A the point's inverse inertia), so that edge is cut back
 // to where it no longer does (min_sink_fraction 0) and the root keeps the
 // rest; friction the other way presses the corner down and is planned in
-// full. (On the flat standing sole no edge of any corner lifts below 1.4.)
+// full. (On the flat standing sole no corner lifts below 1.7.)
 TEST(ContactPlan, ItsConesHoldOnlyForcesTheGroundCannotRefuse) {
   LeftSoleOnTheFloor f;
   f.state.rotation[left_foot] = f.state.rotation[left_foot] * quat_from_rotation_vector(Vec3(1.0, 0.0, 0.0));
