@@ -43,6 +43,39 @@ std::vector<long long> clamped_counts(const std::string& out) {
   return counts;
 }
 
+// `eval CLIPS --contact-aware --lowpass` (x1.0, Local, World, Linear
+// Compensation, the defaults): per method the aware residual (% of body
+// weight) and the aware over the unaware mean angular error, printed; the
+// JSON and the text for the callers' own checks.
+struct AwareRun {
+  nlohmann::json json;
+  std::string out;
+  std::vector<std::pair<double, double>> residual_ratio;  // per method, in order
+};
+AwareRun run_aware(const std::string& clips, const std::string& json_name) {
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / json_name;
+  int status = 0;
+  AwareRun r;
+  r.out = run_cli("eval " + clips + " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 --force --json " +
+                      json.string() + " 2>&1",
+                  status);
+  EXPECT_EQ(status, 0) << r.out;
+  if (status != 0) return r;
+  std::ifstream in(json);
+  r.json = nlohmann::json::parse(in);
+  const auto& unaware = r.json["contact_mode"]["results"];
+  const auto& aware = r.json["contact_aware"]["results"];
+  for (size_t k = 0; k < aware.size(); ++k) {
+    const double residual = aware[k]["contact"]["residual_root_force_mean_pct_bw"].get<double>();
+    const double ratio =
+        aware[k]["all"]["mean_angular_deg"].get<double>() / unaware[k]["all"]["mean_angular_deg"].get<double>();
+    std::printf("%s: residual %.1f%% of body weight, tracking %.2fx the unaware controller's\n",
+                aware[k]["method"].get<std::string>().c_str(), residual, ratio);
+    r.residual_ratio.emplace_back(residual, ratio);
+  }
+  return r;
+}
+
 // --max-angular-speed reaches every run's tracker and the JSON: CMU 88_06
 // (a dance) turns a body faster than 30 rad/s (measured: 21 ticks isolated,
 // 27 in contact mode) and never reaches the default 157.
@@ -111,27 +144,14 @@ TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
 // (docs/contact-control.md, "Which contacts").
 TEST(ContactEval, TheWalksFeetCarryItAtTheUnawareControllersTracking) {
   PDTRACK_REQUIRE_SHARED();
-  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_walk.json";
-  int status = 0;
-  const std::string out = run_cli("eval " + (test::shared_dir() / "mocap/cmu/02_01.bvh").string() +
-                                      " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 --force "
-                                      "--json " + json.string() + " 2>&1",
-                                  status);
-  ASSERT_EQ(status, 0) << out;
-  std::ifstream in(json);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  const auto& unaware = j["contact_mode"]["results"];
-  const auto& aware = j["contact_aware"]["results"];
-  ASSERT_EQ(aware.size(), 3u);
-  for (size_t k = 0; k < aware.size(); ++k) {
-    const double residual = aware[k]["contact"]["residual_root_force_mean_pct_bw"].get<double>();
-    const double ratio =
-        aware[k]["all"]["mean_angular_deg"].get<double>() / unaware[k]["all"]["mean_angular_deg"].get<double>();
-    std::printf("%s: residual %.1f%% of body weight, tracking %.2fx the unaware controller's\n",
-                aware[k]["method"].get<std::string>().c_str(), residual, ratio);
-    EXPECT_LT(residual, 62.0) << aware[k]["method"];
-    EXPECT_LT(ratio, 1.3) << aware[k]["method"];
+  const AwareRun r = run_aware((test::shared_dir() / "mocap/cmu/02_01.bvh").string(), "test_contact_eval_walk.json");
+  ASSERT_EQ(r.residual_ratio.size(), 3u) << r.out;
+  for (const auto& [residual, ratio] : r.residual_ratio) {
+    EXPECT_LT(residual, 62.0);
+    EXPECT_LT(ratio, 1.3);
   }
+  const nlohmann::json& j = r.json;
+  const std::string& out = r.out;
   // Beside them, what the capture itself asks of the root with forces at its
   // own soles' corners within the plan's desired_contact_m of the floor
   // (tracker/capture_residual.hpp): measured 0.96% of body weight, 6.5 N m.
@@ -153,30 +173,15 @@ TEST(ContactEval, TheWalksFeetCarryItAtTheUnawareControllersTracking) {
 // (docs/contact-control.md, "Forces the ground cannot refuse").
 TEST(ContactEval, OnTheCmuClipsEveryMethodTracksWithin13xOfTheUnawareController) {
   PDTRACK_REQUIRE_SHARED();
-  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_cmu_aware.json";
-  int status = 0;
-  const std::string out = run_cli("eval " + (test::shared_dir() / "mocap/cmu").string() +
-                                      " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 --force "
-                                      "--json " + json.string() + " 2>&1",
-                                  status);
-  ASSERT_EQ(status, 0) << out;
-  std::ifstream in(json);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  const auto& unaware = j["contact_mode"]["results"];
-  const auto& aware = j["contact_aware"]["results"];
-  ASSERT_EQ(aware.size(), 3u);
+  const AwareRun r = run_aware((test::shared_dir() / "mocap/cmu").string(), "test_contact_eval_cmu_aware.json");
+  ASSERT_EQ(r.residual_ratio.size(), 3u) << r.out;
   const double residual_below[3] = {67.0, 68.0, 74.5};
-  for (size_t k = 0; k < aware.size(); ++k) {
-    const double residual = aware[k]["contact"]["residual_root_force_mean_pct_bw"].get<double>();
-    const double ratio =
-        aware[k]["all"]["mean_angular_deg"].get<double>() / unaware[k]["all"]["mean_angular_deg"].get<double>();
-    std::printf("%s: residual %.1f%% of body weight, tracking %.2fx the unaware controller's\n",
-                aware[k]["method"].get<std::string>().c_str(), residual, ratio);
-    EXPECT_LT(residual, residual_below[k]) << aware[k]["method"];
-    EXPECT_LT(ratio, 1.3) << aware[k]["method"];
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_LT(r.residual_ratio[k].first, residual_below[k]) << k;
+    EXPECT_LT(r.residual_ratio[k].second, 1.3) << k;
   }
-  for (const int n : divergence_counts(out)) EXPECT_EQ(n, 0) << out;
-  EXPECT_EQ(j["contact_aware"]["config"]["min_sink_fraction"].get<double>(), ContactControl{}.min_sink_fraction);
+  for (const int n : divergence_counts(r.out)) EXPECT_EQ(n, 0) << r.out;
+  EXPECT_EQ(r.json["contact_aware"]["config"]["min_sink_fraction"].get<double>(), ContactControl{}.min_sink_fraction);
 }
 
 TEST(ContactEval, EverySharedClipTracksOnTheGroundAtBothScalesWithoutDivergence) {
