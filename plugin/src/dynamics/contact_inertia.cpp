@@ -7,12 +7,15 @@
 namespace pdtrack {
 namespace {
 
+// J^T's rows along a point's chain, at most: the root's six and three per joint.
+constexpr int max_chain_dof = 6 + 3 * 16;
+
 // The rows of J^T at a point: J^T e = rows * e for a world force direction e.
 // The root's angular coordinates (world, state.hpp) move the point by
 // omega x (p - o_root), its linear ones by v; joint j's by (R_j qd_j) x (p - o_j).
 Mat3 transposed_jacobian_rows(const Quat& world_from_joint, const Vec3& arm_m, bool world_frame) {
-  // Row r of [arm]x e is (e_r x arm) . e ... written out: (arm x e)_r.
-  Mat3 cross_rows(0.0);  // glm is column-major: cross_rows[c][r]
+  // arm x e = [arm]x e, the cross-product matrix (glm is column-major: cross_rows[column][row]).
+  Mat3 cross_rows(0.0);
   cross_rows[0][1] = arm_m.z, cross_rows[0][2] = -arm_m.y;
   cross_rows[1][0] = -arm_m.z, cross_rows[1][2] = arm_m.x;
   cross_rows[2][0] = arm_m.y, cross_rows[2][1] = -arm_m.x;
@@ -40,6 +43,11 @@ ContactInertiaWorkspace::ContactInertiaWorkspace(const Model& model)
     lambda[static_cast<size_t>(o)] = p == 0 ? 5 : Model::dof_offset(p) + 2;
     lambda[static_cast<size_t>(o + 1)] = o;
     lambda[static_cast<size_t>(o + 2)] = o + 1;
+  }
+  for (int i = 1; i < model.body_count(); ++i) {
+    int depth = 0;
+    for (int j = i; j > 0; j = model.parent(j)) ++depth;
+    if (6 + 3 * depth > max_chain_dof) throw std::invalid_argument("contact inertia: a chain deeper than 16 joints");
   }
   int offset = 0;
   for (int k = 0; k < n; ++k) {
@@ -84,16 +92,15 @@ bool factor_contact_inertia(const Model& model, const State& state, ContactInert
 Mat3 point_inverse_inertia(const Model& model, std::span<const BodyPose> poses, const ContactInertiaWorkspace& w,
                            int body, const Vec3& point_world_m) {
   // The chain's coordinates, leaf first: J^T's non-zero rows, in the order
-  // of the leaf coordinate's ancestors.
-  constexpr int max_chain_dof = 6 + 3 * 16;
+  // of the leaf coordinate's ancestors (no deeper than max_chain_dof: the
+  // workspace's constructor checked the model).
   std::array<Vec3, max_chain_dof> z{};  // row a of Z (as J^T's row, then solved in place)
   int count = 0;
-  for (int i = body; i > 0 && count + 3 <= max_chain_dof; i = model.parent(i)) {
+  for (int i = body; i > 0; i = model.parent(i)) {
     const Mat3 rows = transposed_jacobian_rows(poses[static_cast<size_t>(i)].world_from_body,
                                                point_world_m - poses[static_cast<size_t>(i)].origin_world_m, false);
     for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(rows[0][c], rows[1][c], rows[2][c]);
   }
-  if (count + 6 > max_chain_dof) throw std::invalid_argument("contact inertia: the chain is too deep");
   const Mat3 root_rows = transposed_jacobian_rows(Quat(1, 0, 0, 0), point_world_m - poses[0].origin_world_m, true);
   for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(c == 0, c == 1, c == 2);  // linear
   for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(root_rows[0][c], root_rows[1][c], root_rows[2][c]);
