@@ -320,13 +320,24 @@ TEST(ContactAware, BadContactSettingsAreRefusedAndKeepTheOldOnes) {
       ADD_FAILURE() << "accepted";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("touching_m"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("min_sink_fraction < 1"), std::string::npos) << e.what();
     }
     EXPECT_EQ(tracker.settings().contact.touching_m, ContactControl{}.touching_m);
+    EXPECT_EQ(tracker.settings().contact.min_sink_fraction, ContactControl{}.min_sink_fraction);
   };
   refused([](ContactControl& c) { c.touching_m = -1e-4; });
   refused([](ContactControl& c) { c.touching_m = std::nan(""); });
   refused([](ContactControl& c) { c.stance_rest_ticks = 0.5; });
   refused([](ContactControl& c) { c.regularization = 0.0; });
+  // At 1 every edge whose friction lifts its point loses all of it, past 1
+  // its coefficient turns negative (the edge's friction points the other
+  // way); NaN is no fraction.
+  refused([](ContactControl& c) { c.min_sink_fraction = 1.0; });
+  refused([](ContactControl& c) { c.min_sink_fraction = std::nan(""); });
+  // Negative is allowed: off.
+  TrackerSettings off = tracker.settings();
+  off.contact.min_sink_fraction = -1.0;
+  EXPECT_NO_THROW(tracker.set_settings(off));
 }
 
 TEST(ContactAware, RerunsAreBitIdentical) {
