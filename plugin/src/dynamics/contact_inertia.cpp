@@ -4,23 +4,22 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "math/rotation.hpp"
+
 namespace pdtrack {
 namespace {
 
 // J^T's rows along a point's chain, at most: the root's six and three per joint.
 constexpr int max_chain_dof = 6 + 3 * 16;
 
-// The rows of J^T at a point: J^T e = rows * e for a world force direction e.
-// The root's angular coordinates (world, state.hpp) move the point by
-// omega x (p - o_root), its linear ones by v; joint j's by (R_j qd_j) x (p - o_j).
-Mat3 transposed_jacobian_rows(const Quat& world_from_joint, const Vec3& arm_m, bool world_frame) {
-  // arm x e = [arm]x e, the cross-product matrix (glm is column-major: cross_rows[column][row]).
-  Mat3 cross_rows(0.0);
-  cross_rows[0][1] = arm_m.z, cross_rows[0][2] = -arm_m.y;
-  cross_rows[1][0] = -arm_m.z, cross_rows[1][2] = arm_m.x;
-  cross_rows[2][0] = arm_m.y, cross_rows[2][1] = -arm_m.x;
-  if (world_frame) return cross_rows;
-  return glm::transpose(glm::mat3_cast(world_from_joint)) * cross_rows;
+// The rows of J^T at a point, for a coordinate block turning the point
+// about `arm_m` (the point minus the joint, world) in the frame `frame`:
+// J^T e = rows * e for a world force direction e. The root's angular
+// coordinates (world, state.hpp) move the point by omega x arm (`frame`
+// the identity), joint j's by (R_j qd_j) x arm, so their rows are
+// R_j^T [arm]x; the root's linear coordinates' rows are the identity.
+Mat3 transposed_jacobian_rows(const Quat& frame, const Vec3& arm_m) {
+  return glm::transpose(glm::mat3_cast(frame)) * skew(arm_m);
 }
 
 }  // namespace
@@ -98,10 +97,10 @@ Mat3 point_inverse_inertia(const Model& model, std::span<const BodyPose> poses, 
   int count = 0;
   for (int i = body; i > 0; i = model.parent(i)) {
     const Mat3 rows = transposed_jacobian_rows(poses[static_cast<size_t>(i)].world_from_body,
-                                               point_world_m - poses[static_cast<size_t>(i)].origin_world_m, false);
+                                               point_world_m - poses[static_cast<size_t>(i)].origin_world_m);
     for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(rows[0][c], rows[1][c], rows[2][c]);
   }
-  const Mat3 root_rows = transposed_jacobian_rows(Quat(1, 0, 0, 0), point_world_m - poses[0].origin_world_m, true);
+  const Mat3 root_rows = transposed_jacobian_rows(Quat(1, 0, 0, 0), point_world_m - poses[0].origin_world_m);
   for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(c == 0, c == 1, c == 2);  // linear
   for (int c = 2; c >= 0; --c) z[static_cast<size_t>(count++)] = Vec3(root_rows[0][c], root_rows[1][c], root_rows[2][c]);
   // L^T Z = J^T on the chain, leaf to root: z_k = b_k / L_kk, then each
