@@ -310,6 +310,7 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"solver_warm_start", c.solver.warm_start},
           {"max_angular_speed_rad_s", c.settings.max_angular_speed_rad_s},
           {"max_sole_tilt_deg", c.settings.contact.max_sole_tilt_deg},
+          {"still_m_s", c.settings.contact.still_m_s},
           {"min_sink_fraction", c.settings.contact.min_sink_fraction}};
 }
 

@@ -62,6 +62,11 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
                  "docs/contact-control.md)")
       ->check(CLI::Range(0.0, 89.9))
       ->capture_default_str();
+  sub.add_option("--still-speed", o.still_m_s,
+                 "Contact-aware: a foot is planned while its sole's centre moves slower than this (m/s; "
+                 "docs/contact-control.md)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   sub.add_option("--min-sink-fraction", o.min_sink_fraction,
                  "Contact-aware: plan only forces each point, pushed alone, still sinks under at this fraction of a "
                  "normal push (negative: off, the full friction pyramids; docs/contact-control.md)")
@@ -111,6 +116,7 @@ EvaluationConfig evaluation_config(const RunOptions& o) {
   c.solver.warm_start = o.solver_warm_start;
   c.settings.max_angular_speed_rad_s = o.max_angular_speed_rad_s;
   c.settings.contact.max_sole_tilt_deg = o.max_sole_tilt_deg;
+  c.settings.contact.still_m_s = o.still_m_s;
   c.settings.contact.min_sink_fraction = o.min_sink_fraction;
   input_options(o);  // the trim too is checked before any clip is loaded
   return c;

@@ -30,6 +30,7 @@ struct RunOptions {
   bool solver_warm_start = ContactSolverSettings{}.warm_start;
   double max_angular_speed_rad_s = TrackerSettings{}.max_angular_speed_rad_s;  // 0: off (docs/reliability.md)
   double max_sole_tilt_deg = ContactControl{}.max_sole_tilt_deg;  // the contact-aware plan's flat-sole rule
+  double still_m_s = ContactControl{}.still_m_s;                  // and its stillness rule
   double min_sink_fraction = ContactControl{}.min_sink_fraction;  // its cones cut to unrefusable forces (< 0: off)
 };
 

@@ -101,35 +101,65 @@ TEST(ContactEval, TheAngularSpeedLimitOptionReachesTheTrackers) {
   }
 }
 
-// --max-sole-tilt reaches the contact-aware plan: on the walk (CMU 02_01,
-// low-passed, the solver converged) a sole planned while within 15 deg of
-// the ground rather than 5 is planned on more ticks under every method
-// (measured: Local 170 -> 218 of 275, World 148 -> 186, Linear
-// Compensation 146 -> 174; docs/contact-control.md, "The flat-sole rule").
+// The walk (CMU 02_01, low-passed, x1.0) under `flags`: the ticks with a
+// planned contact of each method (Local, World, Linear Compensation), and
+// the contact-aware run's config from the JSON.
+std::vector<long long> planned_ticks_on_the_walk(const std::string& flags, nlohmann::json& config) {
+  const std::string clip = (test::shared_dir() / "mocap/cmu/02_01.bvh").string();
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_plan_rules.json";
+  int status = 0;
+  const std::string out = run_cli("eval " + clip + " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 " +
+                                      flags + " --force --json " + json.string() + " 2>&1",
+                                  status);
+  EXPECT_EQ(status, 0) << out;
+  if (status != 0) return {};
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  config = j["contact_aware"]["config"];
+  std::vector<long long> planned;
+  for (const auto& r : j["contact_aware"]["results"]) planned.push_back(r["contact"]["planned_ticks"].get<long long>());
+  return planned;
+}
+
+// --max-sole-tilt reaches the contact-aware plan: on the walk (the solver
+// converged) a sole planned while within 15 deg of the ground rather than 5
+// is planned on more ticks under every method (measured: Local 170 -> 218
+// of 275, World 148 -> 186, Linear Compensation 146 -> 174;
+// docs/contact-control.md, "The flat-sole rule").
 TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
   PDTRACK_REQUIRE_SHARED();
-  const std::string clip = (test::shared_dir() / "mocap/cmu/02_01.bvh").string();
   std::vector<long long> planned[2];
   int i = 0;
   for (const double tilt_deg : {5.0, 15.0}) {
-    const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_sole_tilt.json";
-    int status = 0;
-    const std::string out = run_cli("eval " + clip +
-                                        " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 "
-                                        "--solver-iterations 100 --max-sole-tilt " +
-                                        std::to_string(tilt_deg) + " --force --json " + json.string() + " 2>&1",
-                                    status);
-    ASSERT_EQ(status, 0) << out;
-    std::ifstream in(json);
-    const nlohmann::json j = nlohmann::json::parse(in);
-    EXPECT_EQ(j["contact_aware"]["config"]["max_sole_tilt_deg"].get<double>(), tilt_deg);
-    for (const auto& r : j["contact_aware"]["results"]) planned[i].push_back(r["contact"]["planned_ticks"].get<long long>());
-    ++i;
+    nlohmann::json config;
+    planned[i++] = planned_ticks_on_the_walk("--solver-iterations 100 --max-sole-tilt " + std::to_string(tilt_deg), config);
+    EXPECT_EQ(config["max_sole_tilt_deg"].get<double>(), tilt_deg);
   }
   ASSERT_EQ(planned[0].size(), 3u);
   ASSERT_EQ(planned[1].size(), 3u);
   for (size_t m = 0; m < 3; ++m) EXPECT_GT(planned[1][m], planned[0][m]) << m;
   EXPECT_GT(planned[1][0], 1.2 * static_cast<double>(planned[0][0]));  // Local: 1.28x
+}
+
+// --still-speed reaches it too: on the walk with the flat-sole rule at
+// 15 deg (Bullet's 10 iterations), a sole planned however fast its centre
+// moves (1000 m/s) rather than below 0.3 m/s is planned on more ticks
+// under every method (measured: Local 222 -> 249 of 275, World 176 -> 250,
+// Linear Compensation 168 -> 246: the landing and the pushing-off feet;
+// docs/contact-control.md, "The stillness rule").
+TEST(ContactEval, TheStillnessOptionReachesTheContactAwarePlan) {
+  PDTRACK_REQUIRE_SHARED();
+  std::vector<long long> planned[2];
+  int i = 0;
+  for (const double still_m_s : {0.3, 1000.0}) {
+    nlohmann::json config;
+    planned[i++] = planned_ticks_on_the_walk("--max-sole-tilt 15 --still-speed " + std::to_string(still_m_s), config);
+    EXPECT_EQ(config["still_m_s"].get<double>(), still_m_s);
+  }
+  ASSERT_EQ(planned[0].size(), 3u);
+  ASSERT_EQ(planned[1].size(), 3u);
+  for (size_t m = 0; m < 3; ++m) EXPECT_GT(planned[1][m], planned[0][m]) << m;
+  for (size_t m = 1; m < 3; ++m) EXPECT_GT(planned[1][m], 1.3 * static_cast<double>(planned[0][m])) << m;  // 1.42x, 1.46x
 }
 
 // The walk (CMU 02_01, low-passed) with the product's defaults (Bullet's 10
