@@ -2,6 +2,7 @@
 // on every shared clip at both scales.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -101,23 +102,30 @@ TEST(ContactEval, TheAngularSpeedLimitOptionReachesTheTrackers) {
   }
 }
 
-// The walk (CMU 02_01, low-passed, x1.0) under `flags`: the ticks with a
-// planned contact of each method (Local, World, Linear Compensation), and
-// the contact-aware run's config from the JSON.
-std::vector<long long> planned_ticks_on_the_walk(const std::string& flags, nlohmann::json& config) {
+// The walk (CMU 02_01, low-passed, x1.0) under `flags` and `option` at
+// each of `values`: per value the ticks with a planned contact of each
+// method (Local, World, Linear Compensation), the JSON's contact-aware
+// config checked to echo the value under `key`.
+std::array<std::vector<long long>, 2> planned_ticks_on_the_walk(const std::string& flags, const std::string& option,
+                                                                const std::string& key, std::array<double, 2> values) {
   const std::string clip = (test::shared_dir() / "mocap/cmu/02_01.bvh").string();
   const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_plan_rules.json";
-  int status = 0;
-  const std::string out = run_cli("eval " + clip + " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 " +
-                                      flags + " --force --json " + json.string() + " 2>&1",
-                                  status);
-  EXPECT_EQ(status, 0) << out;
-  if (status != 0) return {};
-  std::ifstream in(json);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  config = j["contact_aware"]["config"];
-  std::vector<long long> planned;
-  for (const auto& r : j["contact_aware"]["results"]) planned.push_back(r["contact"]["planned_ticks"].get<long long>());
+  std::array<std::vector<long long>, 2> planned;
+  for (size_t i = 0; i < 2; ++i) {
+    int status = 0;
+    const std::string out = run_cli("eval " + clip + " --contact-aware --lowpass --methods local,world,lincomp --scales 1.0 " +
+                                        flags + " " + option + " " + std::to_string(values[i]) + " --force --json " +
+                                        json.string() + " 2>&1",
+                                    status);
+    EXPECT_EQ(status, 0) << out;
+    if (status != 0) return {};
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["contact_aware"]["config"][key].get<double>(), values[i]) << key;
+    for (const auto& r : j["contact_aware"]["results"]) planned[i].push_back(r["contact"]["planned_ticks"].get<long long>());
+    EXPECT_EQ(planned[i].size(), 3u);
+    if (planned[i].size() != 3u) return {};
+  }
   return planned;
 }
 
@@ -128,14 +136,7 @@ std::vector<long long> planned_ticks_on_the_walk(const std::string& flags, nlohm
 // docs/contact-control.md, "The flat-sole rule").
 TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
   PDTRACK_REQUIRE_SHARED();
-  std::vector<long long> planned[2];
-  int i = 0;
-  for (const double tilt_deg : {5.0, 15.0}) {
-    nlohmann::json config;
-    planned[i++] = planned_ticks_on_the_walk("--solver-iterations 100 --max-sole-tilt " + std::to_string(tilt_deg), config);
-    EXPECT_EQ(config["max_sole_tilt_deg"].get<double>(), tilt_deg);
-  }
-  ASSERT_EQ(planned[0].size(), 3u);
+  const auto planned = planned_ticks_on_the_walk("--solver-iterations 100", "--max-sole-tilt", "max_sole_tilt_deg", {5.0, 15.0});
   ASSERT_EQ(planned[1].size(), 3u);
   for (size_t m = 0; m < 3; ++m) EXPECT_GT(planned[1][m], planned[0][m]) << m;
   EXPECT_GT(planned[1][0], 1.2 * static_cast<double>(planned[0][0]));  // Local: 1.28x
@@ -149,14 +150,7 @@ TEST(ContactEval, TheSoleTiltOptionReachesTheContactAwarePlan) {
 // docs/contact-control.md, "The stillness rule").
 TEST(ContactEval, TheStillnessOptionReachesTheContactAwarePlan) {
   PDTRACK_REQUIRE_SHARED();
-  std::vector<long long> planned[2];
-  int i = 0;
-  for (const double still_m_s : {0.3, 1000.0}) {
-    nlohmann::json config;
-    planned[i++] = planned_ticks_on_the_walk("--max-sole-tilt 15 --still-speed " + std::to_string(still_m_s), config);
-    EXPECT_EQ(config["still_m_s"].get<double>(), still_m_s);
-  }
-  ASSERT_EQ(planned[0].size(), 3u);
+  const auto planned = planned_ticks_on_the_walk("--max-sole-tilt 15", "--still-speed", "still_m_s", {0.3, 1000.0});
   ASSERT_EQ(planned[1].size(), 3u);
   for (size_t m = 0; m < 3; ++m) EXPECT_GT(planned[1][m], planned[0][m]) << m;
   for (size_t m = 1; m < 3; ++m) EXPECT_GT(planned[1][m], 1.3 * static_cast<double>(planned[0][m])) << m;  // 1.42x, 1.46x
