@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "control/controller.hpp"
@@ -106,6 +108,26 @@ TEST(ModelError, TheSeedChoosesTheDrawAndTheSameSeedGivesTheSameModel) {
   for (int i = 0; i < human.body_count(); ++i) EXPECT_EQ(none.body(i).mass_kg, human.body(i).mass_kg);
   EXPECT_THROW(perturbed_model(human, 1.0, 1), std::invalid_argument);
   EXPECT_THROW(perturbed_model(human, -0.1, 1), std::invalid_argument);
+}
+
+// A model error that is not a fraction in [0, 1) is refused when the motion
+// is prepared; NaN was once read as no error at all (`pdtrack eval
+// --model-error nan` ran the exact controller and said nothing).
+TEST(ModelError, AFractionOutsideZeroToOneIsRefused) {
+  const RetargetedMotion clip = test::synthetic_motion(1.0, 0.5);
+  for (const double fraction : {std::nan(""), -0.1, 1.0, std::numeric_limits<double>::infinity()}) {
+    TrackedMotionOptions o;
+    o.model_error_fraction = fraction;
+    try {
+      (void)prepare_motion(clip, o);
+      ADD_FAILURE() << fraction << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("model_error_fraction"), std::string::npos) << e.what();
+    }
+  }
+  TrackedMotionOptions o;
+  o.model_error_fraction = 0.0;
+  EXPECT_NO_THROW((void)prepare_motion(clip, o));
 }
 
 // A TrackedMotion with a 10% model error at x1.1 against the same one without.

@@ -104,7 +104,13 @@ TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
       {" --scales 1,abc", "--scales: 'abc' is not a number"},
       {" --scales 20", "--scales: '20' is not a scale in (0.1, 10)"},
       {" --start 1.5x", "--start: '1.5x': expected a non-negative time"},
-      {" --kp -3", "--kp"},
+      {" --kp -3", "--kp: '-3' is not a positive number"},
+      {" --kp abc", "--kp: 'abc' is not a number"},
+      // CLI11's range checks let NaN through: a NaN gain ran to the end
+      // with every tick reset, a NaN model error ran the exact controller.
+      {" --kp nan", "--kp: 'nan' is not a finite number"},
+      {" --model-error nan", "--model-error: 'nan' is not a finite number"},
+      {" --still-speed inf", "--still-speed: 'inf' is not a finite number"},
   };
   for (const std::string& command : commands)
     for (const auto& [option, message] : bad) {

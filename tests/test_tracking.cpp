@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 
 #include "pdtrack/tracker.hpp"
 #include "synthetic_motion.hpp"
@@ -136,6 +138,37 @@ TEST(Tracking, SettingsChangeLiveWithoutAReset) {
   EXPECT_EQ(tracker.status().divergence_events, 0);
   EXPECT_LT(worst_cm, 5.0);
   EXPECT_THROW(tracker.set_beta(1.5), std::invalid_argument);
+}
+
+// A gain that is not a number (`pdtrack eval --kp nan` passed CLI11's check)
+// makes every torque NaN, and the guard then resets the character every
+// tick: a run that completes with nothing tracked. Refused by name, and the
+// gains in force stay.
+TEST(Tracking, BadGainsAreRefusedAndKeepTheOldOnes) {
+  PhysicsWorld world;
+  Tracker tracker(world, test::synthetic_motion(1.0), TrackerOptions{});
+  const double kp = tracker.settings().gains.kp;
+  auto refused = [&](auto change) {
+    Gains g = tracker.settings().gains;
+    change(g);
+    try {
+      tracker.set_gains(g);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("gains kp and kv"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(tracker.settings().gains.kp, kp);
+    EXPECT_TRUE(tracker.settings().gains.kp_per_body.empty());
+  };
+  refused([](Gains& g) { g = Gains::critically_damped(std::nan("")); });
+  refused([](Gains& g) { g.kp = -1.0; });
+  refused([](Gains& g) { g.kv = std::numeric_limits<double>::infinity(); });
+  refused([](Gains& g) { g.kp_per_body.assign(18, std::nan("")); });
+  refused([](Gains& g) { g.kv_per_body.assign(18, -std::numeric_limits<double>::infinity()); });
+  // Zero is a gain (no feedback), a negative override the default.
+  Gains zero = Gains::critically_damped(0.0);
+  zero.kp_per_body.assign(18, -1.0);
+  EXPECT_NO_THROW(tracker.set_gains(zero));
 }
 
 class EveryMethod : public ::testing::TestWithParam<ErrorMethod> {};

@@ -15,6 +15,8 @@ namespace pdtrack {
 namespace {
 
 Model controller_model_for(const Model& simulated, const TrackedMotionOptions& o) {
+  if (!(o.model_error_fraction >= 0.0 && o.model_error_fraction < 1.0))  // NaN too: not a silent 0
+    throw std::invalid_argument("tracked motion: model_error_fraction must be in [0, 1)");
   return o.model_error_fraction > 0 ? perturbed_model(simulated, o.model_error_fraction, o.model_error_seed)
                                     : simulated;
 }

@@ -152,6 +152,12 @@ Tracker::~Tracker() {
 TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   const auto bodies = static_cast<size_t>(model.body_count());
   if (!(s.error.beta >= 0.0 && s.error.beta <= 1.0)) throw std::invalid_argument("tracker: beta must be in [0, 1]");
+  // A NaN gain would make every torque NaN, every tick reset by the guard:
+  // a run that completes with nothing tracked.
+  auto gain = [](double g) { return g >= 0.0 && std::isfinite(g); };
+  auto overrides = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double g) { return std::isfinite(g); }); };
+  if (!gain(s.gains.kp) || !gain(s.gains.kv) || !overrides(s.gains.kp_per_body) || !overrides(s.gains.kv_per_body))
+    throw std::invalid_argument("tracker: gains kp and kv must be finite and >= 0, their per-body overrides finite (negative: the default)");
   if (!(s.torque_limit >= 0.0)) throw std::invalid_argument("tracker: torque_limit must be >= 0 (0 = off)");
   auto sized = [bodies](const std::vector<double>& v, const char* what) {
     if (!v.empty() && v.size() != bodies)
