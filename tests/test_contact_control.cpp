@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -329,6 +330,7 @@ TEST(ContactAware, BadContactSettingsAreRefusedAndKeepTheOldOnes) {
   refused([](ContactControl& c) { c.touching_m = std::nan(""); });
   refused([](ContactControl& c) { c.stance_rest_ticks = 0.5; });
   refused([](ContactControl& c) { c.regularization = 0.0; });
+  refused([](ContactControl& c) { c.regularization = std::numeric_limits<double>::infinity(); });
   // At 1 every edge whose friction lifts its point loses all of it, past 1
   // its coefficient turns negative (the edge's friction points the other
   // way); NaN is no fraction.

@@ -169,6 +169,12 @@ TEST(Tracking, BadGainsAreRefusedAndKeepTheOldOnes) {
   Gains zero = Gains::critically_damped(0.0);
   zero.kp_per_body.assign(18, -1.0);
   EXPECT_NO_THROW(tracker.set_gains(zero));
+  // The same for a per-body torque limit (negative: the global one).
+  TrackerSettings limited = tracker.settings();
+  limited.torque_limit_per_body.assign(18, -1.0);
+  limited.torque_limit_per_body[head] = std::nan("");
+  EXPECT_THROW(tracker.set_settings(limited), std::invalid_argument);
+  EXPECT_TRUE(tracker.settings().torque_limit_per_body.empty());
 }
 
 class EveryMethod : public ::testing::TestWithParam<ErrorMethod> {};

@@ -158,7 +158,8 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   auto overrides = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double g) { return std::isfinite(g); }); };
   if (!gain(s.gains.kp) || !gain(s.gains.kv) || !overrides(s.gains.kp_per_body) || !overrides(s.gains.kv_per_body))
     throw std::invalid_argument("tracker: gains kp and kv must be finite and >= 0, their per-body overrides finite (negative: the default)");
-  if (!(s.torque_limit >= 0.0)) throw std::invalid_argument("tracker: torque_limit must be >= 0 (0 = off)");
+  if (!(s.torque_limit >= 0.0) || !overrides(s.torque_limit_per_body))
+    throw std::invalid_argument("tracker: torque_limit must be >= 0 (0 = off), its per-body overrides finite");
   auto sized = [bodies](const std::vector<double>& v, const char* what) {
     if (!v.empty() && v.size() != bodies)
       throw std::invalid_argument(std::string("tracker: ") + what + " has " + std::to_string(v.size()) +
@@ -168,12 +169,12 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   if (!(s.max_angular_speed_rad_s >= 0.0 && std::isfinite(s.max_angular_speed_rad_s)))
     throw std::invalid_argument("tracker: max_angular_speed_rad_s must be finite and >= 0 (0: off)");
   const ContactControl& c = s.contact;
-  if (!(c.regularization > 0.0) || !(c.desired_contact_m >= 0.0) || !(c.still_m_s >= 0.0) ||
+  if (!(c.regularization > 0.0 && std::isfinite(c.regularization)) || !(c.desired_contact_m >= 0.0) || !(c.still_m_s >= 0.0) ||
       !(c.max_sole_tilt_deg >= 0.0 && c.max_sole_tilt_deg < 90.0) || !(c.stance_rest_ticks >= 1.0) ||
       !(c.load_ramp >= 0.0) || !(c.touching_m >= 0.0 && std::isfinite(c.touching_m)) ||
       !(c.min_sink_fraction < 1.0))
     throw std::invalid_argument(
-        "tracker: contact control needs regularization > 0, desired_contact_m >= 0, still_m_s >= 0, "
+        "tracker: contact control needs a finite regularization > 0, desired_contact_m >= 0, still_m_s >= 0, "
         "max_sole_tilt_deg in [0, 90), stance_rest_ticks >= 1, load_ramp >= 0, a finite touching_m >= 0 and "
         "min_sink_fraction < 1");
   sized(s.muscles.per_body, "muscles.per_body");
