@@ -3,6 +3,7 @@
 #include <exception>
 #include <vector>
 
+#include "cli11_numbers.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   remember(pdtrack::cli::add_eval_command(app));
   remember(pdtrack::cli::add_sweep_command(app));
   remember(pdtrack::cli::add_stress_command(app));
+  pdtrack::cli11::refuse_non_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

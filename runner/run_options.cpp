@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cli11_numbers.hpp"
+
 namespace pdtrack::cli {
 namespace {
 
@@ -20,42 +22,18 @@ auto parse_option(const std::string& option, Parse parse) {
 
 }  // namespace
 
-namespace {
-// CLI11's range checks pass "nan" (every comparison with NaN is false), and
-// a NaN gain or rule runs to the end with nothing tracked or no rule; they
-// also answer "abc" with the range of a double. Checked first, so that the
-// message says what was wrong.
-const CLI::Validator finite_number(
-    [](std::string& text) {
-      size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != text.size()) return "'" + text + "' is not a number";
-      return std::isfinite(v) ? std::string() : "'" + text + "' is not a finite number";
-    },
-    "FINITE");
-// CLI::PositiveNumber's message quotes the range of a double.
-const CLI::Validator positive_number(
-    [](std::string& text) { return std::stod(text) > 0.0 ? std::string() : "'" + text + "' is not a positive number"; },
-    "POSITIVE");
-}  // namespace
-
 void add_run_options(CLI::App& sub, RunOptions& o) {
   sub.add_option("motion", o.inputs, "Motion files, rigs or folders (default: the project's default motion)");
   sub.add_option("--methods", o.methods, "Comma-separated: local,world,lincomp,ffcomp")->capture_default_str();
   sub.add_option("--scales", o.scales, "Comma-separated scale factors of the simulated model")->capture_default_str();
-  sub.add_option("--beta", o.beta, "Compensation weight (Linear and feed-forward Compensation)")->check(finite_number)->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  sub.add_option("--kp", o.kp, "Proportional gain (kv = 2 sqrt(kp))")->check(finite_number)->check(positive_number)->capture_default_str();
+  sub.add_option("--beta", o.beta, "Compensation weight (Linear and feed-forward Compensation)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  sub.add_option("--kp", o.kp, "Proportional gain (kv = 2 sqrt(kp))")->check(cli11::positive_number)->capture_default_str();
   sub.add_option("--reference", o.reference, "World method's reference frame: world or root")->capture_default_str();
-  sub.add_option("--rate", o.rate_hz, "Simulation and resampling rate (Hz)")->check(finite_number)->check(CLI::Range(10.0, 10000.0))->capture_default_str();
+  sub.add_option("--rate", o.rate_hz, "Simulation and resampling rate (Hz)")->check(CLI::Range(10.0, 10000.0))->capture_default_str();
   sub.add_option("--differences", o.differences, "Desired-motion differences: paper (forward) or aligned")->capture_default_str();
   sub.add_option("--velocity", o.velocity, "Measured velocities: backward_difference (the paper's) or simulator")->capture_default_str();
   sub.add_option("--model-error", o.model_error_pct, "Controller's masses/inertias off by +-PCT per body (seeded)")
-      ->check(finite_number)->check(CLI::Range(0.0, 90.0));
+      ->check(CLI::Range(0.0, 90.0));
   sub.add_flag("--lowpass", o.lowpass, "Low-pass the capture at 6 Hz before resampling (the paper's processing)");
   sub.add_option("--start", o.start, "Trim: start (seconds, or frames with an f suffix; BVH default 0.1 s)");
   sub.add_option("--end", o.end, "Trim: end (seconds, or frames with an f suffix)");
@@ -79,22 +57,22 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
                "Contact mode: multibody contacts start from the last step's impulses (docs/contact-control.md)");
   sub.add_option("--max-angular-speed", o.max_angular_speed_rad_s,
                  "Every body's world angular speed held to this before each tick (rad/s; 0: off; docs/reliability.md)")
-      ->check(finite_number)->check(CLI::Range(0.0, 1e6))
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   sub.add_option("--max-sole-tilt", o.max_sole_tilt_deg,
                  "Contact-aware: a foot is planned while its sole is within this of the ground's plane (deg; "
                  "docs/contact-control.md)")
-      ->check(finite_number)->check(CLI::Range(0.0, 89.9))
+      ->check(CLI::Range(0.0, 89.9))
       ->capture_default_str();
   sub.add_option("--still-speed", o.still_m_s,
                  "Contact-aware: a foot is planned while its sole's centre moves slower than this (m/s; "
                  "docs/contact-control.md)")
-      ->check(finite_number)->check(CLI::Range(0.0, 1000.0))
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   sub.add_option("--min-sink-fraction", o.min_sink_fraction,
                  "Contact-aware: plan only forces each point, pushed alone, still sinks under at this fraction of a "
                  "normal push (negative: off, the full friction pyramids; docs/contact-control.md)")
-      ->check(finite_number)->check(CLI::Range(-1.0, 0.99))
+      ->check(CLI::Range(-1.0, 0.99))
       ->capture_default_str();
 }
 

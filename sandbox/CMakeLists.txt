@@ -45,7 +45,7 @@ add_executable(pdtrack_sandbox
 set_target_properties(pdtrack_sandbox PROPERTIES OUTPUT_NAME pdtrack-sandbox
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_options(pdtrack_sandbox PRIVATE -Wall -Wextra)
-target_link_libraries(pdtrack_sandbox PRIVATE pdtrack_sandbox_core glfw PkgConfig::EPOXY PkgConfig::IMGUI CLI11::CLI11)
+target_link_libraries(pdtrack_sandbox PRIVATE pdtrack_sandbox_core glfw PkgConfig::EPOXY PkgConfig::IMGUI pdtrack::cli11)
 install(TARGETS pdtrack_sandbox RUNTIME DESTINATION bin)
 
 if(PDTRACK_BUILD_TESTS)

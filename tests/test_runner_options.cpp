@@ -121,6 +121,27 @@ TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
     }
 }
 
+// Every command's own numbers too (pdtrack::cli11::refuse_non_finite_numbers
+// over the whole command line): CLI11's range checks let NaN and, on an
+// open range, infinity through, and a push of NaN newtons would be put
+// into Bullet.
+TEST(RunnerOptions, EveryNumberOnTheCommandLineRefusesNanAndInfinityByName) {
+  const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
+  const std::pair<std::string, std::string> bad[] = {
+      {"stress " + motion + " --push-newtons nan", "--push-newtons: 'nan' is not a finite number"},
+      {"stress " + motion + " --recover-cm inf", "--recover-cm: 'inf' is not a finite number"},
+      {"stress " + motion + " --pushes 2 --push-max nan", "--push-max: 'nan' is not a finite number"},
+      {"model --scale nan", "--scale: 'nan' is not a finite number"},
+      {"motion info " + motion + " --lowpass-hz inf", "--lowpass-hz: 'inf' is not a finite number"},
+      {"eval " + motion + " --still-speed 0.3x", "--still-speed: '0.3x' is not a number"},
+  };
+  for (const auto& [command, message] : bad) {
+    const test::CliResult r = run_cli(command);
+    EXPECT_NE(r.status, 0) << command;
+    EXPECT_NE(r.out.find(message), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
 TEST(RunnerOptions, SweepAndStressRefuseWhatTheyWouldIgnore) {
   const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
   const std::pair<std::string, std::string> bad[] = {

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli11_numbers.hpp"
+
 #include "pdtrack/tracker.hpp"
 #include "throwing.hpp"
 
@@ -26,7 +28,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--reference", reference, "World method's reference frame: world | root")->check(CLI::IsMember({"world", "root"}));
   app.add_option("--scale", o.simulation.scale, "the simulated model's kinematic scale (paper: 1.0, 1.1)")->check(CLI::Range(0.5, 2.0));
   app.add_option("--beta", tracker.error.beta, "compensation weight beta (Linear and feed-forward Compensation)")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--kp", kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(CLI::PositiveNumber);
+  app.add_option("--kp", kp, "proportional gain kp (1/s^2); kv = 2 sqrt(kp)")->check(pdtrack::cli11::positive_number);
   app.add_option("--keys", o.keys, "scripted keys KEY@FRAME,... e.g. \"2@50,3@100,F12@110\"");
   app.add_option("--clicks", o.clicks, "scripted left clicks X:Y@FRAME,... (window coordinates): push the body there");
   app.add_option("--drops", o.drops,
@@ -64,6 +66,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_flag("--targets", o.show_targets, "show Linear Compensation's targets (T)");
   bool no_vsync = false;
   app.add_flag("--no-vsync", no_vsync, "do not wait for the display's refresh");
+  pdtrack::cli11::refuse_non_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

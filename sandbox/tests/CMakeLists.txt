@@ -119,6 +119,19 @@ add_test(NAME sandbox_settings_from_options
   COMMAND ${_run} settings --frames 3 ${_window} --hide-panel --method world --scale 1.1 --beta 0.3 --kp 400 --isolated --keys "q@1"
           --expect-status "grep -q ^frame.1.key.q.method.world.clip_time.[0-9.]*.scale.1.10.beta.0.30.kp.400.paused.0.*contact.0 @LOG@")
 
+# A number that is not one is refused by name before any window opens
+# (pdtrack::cli11::refuse_non_finite_numbers): CLI11's range checks let NaN
+# through, and a ball thrown at NaN m/s would have put NaN into Bullet.
+# Each: a non-zero exit and the option's name with what was wrong.
+foreach(_bad "--throw-speed;nan" "--ball-mass;inf" "--kp;-2")
+  list(GET _bad 0 _option)
+  list(GET _bad 1 _value)
+  string(REPLACE "--" "" _name "${_option}")
+  add_test(NAME sandbox_refuses_${_name}_${_value}
+    COMMAND sh -c "out=$(\"$0\" \"$1\" \"$2\" 2>&1); rc=$?; echo \"$out\"; [ $rc -ne 0 ] && echo \"$out\" | grep -q -- \"$1: '$2' is not a\""
+            $<TARGET_FILE:pdtrack_sandbox> ${_option} ${_value})
+endforeach()
+
 # A click on a body pushes it through the picker and the pre-tick callback:
 # the linear error rises (key 1 is a no-op that prints the status).
 add_test(NAME sandbox_click_push
