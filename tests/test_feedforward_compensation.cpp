@@ -390,9 +390,7 @@ TEST(FeedforwardCompensation, TheGuardHoldsAndResetsOnThetaStar) {
   EXPECT_FALSE(tracker.motion().feedforward_compensated(1.0)->frame_valid(60));
   for (int k = 0; k < 58; ++k) world.step();
   EXPECT_EQ(tracker.status().held_targets, 0);
-  Gains nan_gains;
-  nan_gains.kp = std::numeric_limits<double>::quiet_NaN();
-  tracker.set_gains(nan_gains);
+  tracker.set_gains(Gains::critically_damped(1e30));  // every torque past the guard's limit
   world.step();  // frame 58: its velocity reads frame 60, so the target of frame 57 is held, and reset to
   ASSERT_EQ(tracker.status().held_targets, 1);
   ASSERT_EQ(tracker.status().resets, 1);
@@ -420,9 +418,7 @@ TEST(FeedforwardCompensation, ASwitchWhileHoldingTheEndHoldsThetaStarsLastFrame)
   while (!tracker.finished()) world.step();
   for (int k = 0; k < 5; ++k) world.step();  // holding theta's last frame
   tracker.set_method(ErrorMethod::feedforward_compensation);
-  Gains nan_gains;
-  nan_gains.kp = std::numeric_limits<double>::quiet_NaN();
-  tracker.set_gains(nan_gains);
+  tracker.set_gains(Gains::critically_damped(1e30));  // every torque past the guard's limit
   world.step();  // reset to the held target
   ASSERT_EQ(tracker.status().resets, 1);
   const int last = tracker.trajectory().frame_count() - 1;

@@ -212,15 +212,16 @@ TEST(Guard, ANanExternalForceNeverStaysInTheSimulation) {
   world.pre_tick().remove(handle);
 }
 
-TEST(Guard, NonFiniteGainsResetEveryTickAndTheLogIsRateLimited) {
+// Gains so large that every tick's torque passes the guard's limit (a NaN
+// gain, which did the same, is now refused: Tracking.BadGainsAre...).
+TEST(Guard, AbsurdGainsResetEveryTickAndTheLogIsRateLimited) {
   PhysicsWorld world;
   int lines = 0;
   TrackerOptions options;
   options.log = [&](const std::string&) { ++lines; };
   Tracker tracker(world, test::synthetic_motion(6.0), options);
-  Gains g;
-  g.kp = nan;
-  tracker.set_gains(g);
+  world.step();  // off the first frame: from here no tick's error is zero
+  tracker.set_gains(Gains::critically_damped(1e30));
   EXPECT_EQ(step_and_count_nonfinite(world, tracker, 500), 0);
   EXPECT_EQ(tracker.status().resets, 500);
   EXPECT_EQ(tracker.status().divergence_events, 500);
