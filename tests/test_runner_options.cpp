@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 
 #include "cli_runs.hpp"
@@ -92,6 +93,15 @@ TEST(RunnerOptions, StressTakesEvalsOptionsAndItsUndisturbedRunIsEvals) {
 
 // A bad value of a shared option: each command names it and exits non-zero,
 // before loading anything.
+// Each command line exits non-zero and prints its message.
+void expect_each_refused(std::span<const std::pair<std::string, std::string>> bad) {
+  for (const auto& [command, message] : bad) {
+    const test::CliResult r = run_cli(command);
+    EXPECT_NE(r.status, 0) << command;
+    EXPECT_NE(r.out.find(message), std::string::npos) << command << "\n" << r.out;
+  }
+}
+
 TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
   const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
   const std::string commands[] = {"eval " + motion, "sweep " + motion + " --param kp --values 200",
@@ -135,11 +145,7 @@ TEST(RunnerOptions, EveryNumberOnTheCommandLineRefusesNanAndInfinityByName) {
       {"motion info " + motion + " --lowpass-hz inf", "--lowpass-hz: 'inf' is not a finite number"},
       {"eval " + motion + " --still-speed 0.3x", "--still-speed: '0.3x' is not a number"},
   };
-  for (const auto& [command, message] : bad) {
-    const test::CliResult r = run_cli(command);
-    EXPECT_NE(r.status, 0) << command;
-    EXPECT_NE(r.out.find(message), std::string::npos) << command << "\n" << r.out;
-  }
+  expect_each_refused(bad);
 }
 
 TEST(RunnerOptions, SweepAndStressRefuseWhatTheyWouldIgnore) {
@@ -154,11 +160,7 @@ TEST(RunnerOptions, SweepAndStressRefuseWhatTheyWouldIgnore) {
       {"stress " + motion + " --push-body nose", "--push-body: unknown body 'nose'"},
       {"stress " + motion + " --soak 1 --methods local --speed 2", "--speed: not with --soak"},
   };
-  for (const auto& [command, message] : bad) {
-    const test::CliResult r = run_cli(command);
-    EXPECT_NE(r.status, 0) << command;
-    EXPECT_NE(r.out.find(message), std::string::npos) << command << "\n" << r.out;
-  }
+  expect_each_refused(bad);
 }
 
 }  // namespace
