@@ -1,7 +1,6 @@
 #include "run_options.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 #include <thread>
 
@@ -77,16 +76,9 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
 }
 
 double parse_number(const std::string& text, const std::string& option) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(option + ": '" + text + "' is not a number");
-  return v;
+  if (const std::string error = cli11::finite_number_error(text); !error.empty())
+    throw std::invalid_argument(option + ": " + error);
+  return std::stod(text);
 }
 
 double check_scale(double v, const std::string& option) {

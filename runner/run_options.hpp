@@ -53,7 +53,8 @@ std::vector<Clip> load_run_clips(const RunOptions& options);
 // The worker threads when --threads is not given: every core.
 int default_thread_count();
 
-// "1.5" as a number, or std::invalid_argument "OPTION: 'TEXT' is not a number".
+// "1.5" as a number, or std::invalid_argument "OPTION: 'TEXT' is not a
+// number" (or "a finite number": cli11::finite_number_error).
 double parse_number(const std::string& text, const std::string& option);
 
 // A simulated model's scale: in (0.1, 10), else std::invalid_argument naming `option`.

@@ -91,8 +91,6 @@ TEST(RunnerOptions, StressTakesEvalsOptionsAndItsUndisturbedRunIsEvals) {
   }
 }
 
-// A bad value of a shared option: each command names it and exits non-zero,
-// before loading anything.
 // Each command line exits non-zero and prints its message.
 void expect_each_refused(std::span<const std::pair<std::string, std::string>> bad) {
   for (const auto& [command, message] : bad) {
@@ -102,6 +100,8 @@ void expect_each_refused(std::span<const std::pair<std::string, std::string>> ba
   }
 }
 
+// A bad value of a shared option: each command names it and exits non-zero,
+// before loading anything.
 TEST(RunnerOptions, EveryCommandRefusesABadSharedOptionByName) {
   const std::string motion = (test::source_dir() / "data/motions/default_punch_kick.json").string();
   const std::string commands[] = {"eval " + motion, "sweep " + motion + " --param kp --values 200",

@@ -155,9 +155,12 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   // A NaN gain would make every torque NaN, every tick reset by the guard:
   // a run that completes with nothing tracked.
   auto gain = [](double g) { return g >= 0.0 && std::isfinite(g); };
-  auto overrides = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double g) { return std::isfinite(g); }); };
+  auto overrides = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double g) { return std::isfinite(g); });
+  };
   if (!gain(s.gains.kp) || !gain(s.gains.kv) || !overrides(s.gains.kp_per_body) || !overrides(s.gains.kv_per_body))
-    throw std::invalid_argument("tracker: gains kp and kv must be finite and >= 0, their per-body overrides finite (negative: the default)");
+    throw std::invalid_argument(
+        "tracker: gains kp and kv must be finite and >= 0, their per-body overrides finite (negative: the default)");
   if (!(s.torque_limit >= 0.0) || !overrides(s.torque_limit_per_body))
     throw std::invalid_argument("tracker: torque_limit must be >= 0 (0 = off), its per-body overrides finite");
   auto sized = [bodies](const std::vector<double>& v, const char* what) {
@@ -169,8 +172,8 @@ TrackerSettings Tracker::checked(TrackerSettings s, const Model& model) {
   if (!(s.max_angular_speed_rad_s >= 0.0 && std::isfinite(s.max_angular_speed_rad_s)))
     throw std::invalid_argument("tracker: max_angular_speed_rad_s must be finite and >= 0 (0: off)");
   const ContactControl& c = s.contact;
-  if (!(c.regularization > 0.0 && std::isfinite(c.regularization)) || !(c.desired_contact_m >= 0.0) || !(c.still_m_s >= 0.0) ||
-      !(c.max_sole_tilt_deg >= 0.0 && c.max_sole_tilt_deg < 90.0) || !(c.stance_rest_ticks >= 1.0) ||
+  if (!(c.regularization > 0.0 && std::isfinite(c.regularization)) || !(c.desired_contact_m >= 0.0) ||
+      !(c.still_m_s >= 0.0) || !(c.max_sole_tilt_deg >= 0.0 && c.max_sole_tilt_deg < 90.0) || !(c.stance_rest_ticks >= 1.0) ||
       !(c.load_ramp >= 0.0) || !(c.touching_m >= 0.0 && std::isfinite(c.touching_m)) ||
       !(c.min_sink_fraction < 1.0))
     throw std::invalid_argument(
