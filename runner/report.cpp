@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <span>
 
+#include "tracker/contact_model.hpp"
+
 namespace pdtrack::cli {
 namespace {
 
@@ -194,6 +196,7 @@ std::string contact_models_text(const std::vector<Clip>& clips,
       out += "- " + clips[k].name + ": " + m.floor().describe() + "; " + std::to_string(enabled) +
              " pairs collide; off in the rest pose: " + pairs_of_rule(verdicts, PairRule::rest_overlap) +
              "; off for its own motion: " + pairs_of_rule(verdicts, PairRule::desired_motion) + "\n";
+      if (m.options().contact.plant_feet) out += "  feet planted: " + m.contact_model()->plants.describe() + "\n";
     }
     out += "\n";
   }
@@ -262,6 +265,21 @@ nlohmann::json capture_residual_json(const std::vector<Clip>& clips, const std::
   return out;
 }
 
+namespace {
+
+nlohmann::json plants_json(const FootPlantReport& r) {
+  return {{"stances", {r.stances[0], r.stances[1]}},
+          {"frames_changed", r.frames_changed},
+          {"max_ankle_shift_cm", 100 * r.max_ankle_shift_m},
+          {"max_miss_cm", 100 * r.max_miss_m},
+          {"mean_leg_change_deg", r.mean_leg_change_deg},
+          {"max_leg_change_deg", r.max_leg_change_deg},
+          {"mean_change_deg", r.mean_change_deg},
+          {"mean_change_cm", r.mean_change_cm}};
+}
+
+}  // namespace
+
 nlohmann::json contact_models_json(const std::vector<Clip>& clips,
                                    const std::vector<std::shared_ptr<const TrackedMotion>>& prepared,
                                    const std::vector<double>& scales) {
@@ -288,6 +306,7 @@ nlohmann::json contact_models_json(const std::vector<Clip>& clips,
                      {"floor", floor_json(m.floor())},
                      {"colliding_pairs", enabled},
                      {"pairs_not_colliding", off}});
+      if (m.options().contact.plant_feet) out.back()["feet_planted"] = plants_json(m.contact_model()->plants);
     }
   return out;
 }
@@ -306,6 +325,7 @@ nlohmann::json config_json(const EvaluationConfig& c) {
           {"model_error_fraction", c.motion.model_error_fraction},
           {"contact", c.motion.contact.enabled},
           {"contact_aware", c.settings.contact.aware},
+          {"plant_feet", c.motion.contact.plant_feet},
           {"solver_iterations", c.solver.iterations},
           {"solver_warm_start", c.solver.warm_start},
           {"max_angular_speed_rad_s", c.settings.max_angular_speed_rad_s},

@@ -45,6 +45,9 @@ void add_run_options(CLI::App& sub, RunOptions& o) {
                "(eval: beside the paper's isolated tables)");
   sub.add_flag("--contact-aware", o.contact_aware,
                "With --contact: the contact-aware controller too (the ground carries the body, the root the residual)");
+  sub.add_flag("--plant-feet", o.plant_feet,
+               "Contact mode: the desired feet held still and flat on the fitted floor while planted, the legs bent "
+               "to them (footskate clean-up; docs/contact-control.md)");
   sub.add_option("--animation", o.animation, "Rigs: only the animation of this name (default: every animation)");
   sub.add_option("--character", o.character, "A rig whose fitted character every clip drives (docs/rigs.md)");
   sub.add_flag("--force", o.force, "Overwrite existing output files");
@@ -105,6 +108,7 @@ EvaluationConfig evaluation_config(const RunOptions& o) {
   c.motion.differences = parse_option("--differences", [&] { return parse_differences(o.differences); });
   c.motion.model_error_fraction = o.model_error_pct / 100.0;
   c.motion.contact.enabled = o.contact || o.contact_aware;
+  c.motion.contact.plant_feet = o.plant_feet;
   c.threads = o.threads > 0 ? o.threads : default_thread_count();
   c.solver.iterations = o.solver_iterations;
   c.solver.warm_start = o.solver_warm_start;

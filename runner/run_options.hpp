@@ -23,6 +23,7 @@ struct RunOptions {
   bool frames_from_data = false;  // MotionOptions::bvh_frames_from_data
   bool contact = false;  // contact mode: the ground at each clip's fitted floor, shapes, self-collision
   bool contact_aware = false;  // and the contact-aware controller beside the paper's
+  bool plant_feet = false;     // contact mode tracks the desired motion with its planted feet cleaned up
   std::string map_file, subject_file;
   std::string animation, character;  // rigs: only this animation; every clip on this rig's character (docs/rigs.md)
   int threads = 0;  // 0: every core (default_thread_count)

@@ -156,6 +156,38 @@ TEST(ContactEval, TheStillnessOptionReachesTheContactAwarePlan) {
   for (size_t m = 1; m < 3; ++m) EXPECT_GT(planned[1][m], 1.3 * static_cast<double>(planned[0][m])) << m;  // 1.42x, 1.46x
 }
 
+// --plant-feet reaches the motion the trackers follow and the JSON: on the
+// walk the contact-unaware controller tracks the cleaned motion, its feet no
+// longer pushed into the floor by their own capture, at 0.86 deg (Local)
+// rather than 1.13 (docs/contact-control.md, "Planted feet"); the report
+// of the clean-up lands in the contact models.
+TEST(ContactEval, ThePlantFeetOptionReachesTheTrackedMotion) {
+  PDTRACK_REQUIRE_SHARED();
+  const std::string clip = (test::shared_dir() / "mocap/cmu/02_01.bvh").string();
+  const fs::path json = fs::path(PDTRACK_BINARY_DIR) / "test_contact_eval_plant_feet.json";
+  double angular_deg[2] = {0.0, 0.0};
+  for (const bool plant : {false, true}) {
+    int status = 0;
+    const std::string out = run_cli("eval " + clip + " --contact --lowpass --methods local --scales 1.0" +
+                                        (plant ? " --plant-feet" : "") + " --force --json " + json.string() + " 2>&1",
+                                    status);
+    ASSERT_EQ(status, 0) << out;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["contact_mode"]["config"]["plant_feet"].get<bool>(), plant);
+    const nlohmann::json& model = j["contact_mode"]["contact_models"][0];
+    EXPECT_EQ(model.contains("feet_planted"), plant);
+    EXPECT_EQ(out.find("feet planted: ") != std::string::npos, plant) << out;
+    if (plant) {
+      EXPECT_EQ(model["feet_planted"]["stances"], nlohmann::json({2, 3}));
+      EXPECT_NEAR(model["feet_planted"]["mean_change_deg"].get<double>(), 0.42, 0.05);  // measured 0.42
+    }
+    angular_deg[plant] = j["contact_mode"]["results"][0]["all"]["mean_angular_deg"].get<double>();
+  }
+  EXPECT_GT(angular_deg[0], 1.05);  // measured 1.13
+  EXPECT_LT(angular_deg[1], 0.95);  // measured 0.86
+}
+
 // The walk (CMU 02_01, low-passed) with the product's defaults (Bullet's 10
 // solver iterations, the 5 deg flat-sole rule): the feet carry about half
 // the weight, and every method tracks within 1.3x of the contact-unaware

@@ -54,6 +54,12 @@ struct ContactSettings {
   // contact-aware controller plans forces at the same ones: a point Bullet
   // does not solve delivers no force).
   double solve_within_m = 0.001;
+  // The desired motion's planted feet held still and flat on the fitted
+  // floor, the legs bent to them, and no sole below the floor (footskate
+  // clean-up, docs/contact-control.md "Planted feet"): what the ground
+  // carries must stand where the capture says it stands. The errors are
+  // then measured against the cleaned motion (TrackedMotion::trajectory()).
+  bool plant_feet = false;
   // Materials: the soles of the feet, and the rest of the body.
   Material sole{1.0, 0.0};
   Material skin{0.6, 0.0};

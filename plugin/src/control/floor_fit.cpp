@@ -19,8 +19,8 @@ Vec3 point_velocity(const BodyPose& pose, const BodyVelocity& v, const Vec3& p_w
   return v.origin_velocity_world + glm::cross(v.omega_world, p_world - pose.origin_world_m);
 }
 
-// Frames where the points of `foot` given in its frame are all still and
-// low: slower than the limit, and within the band of their low height over the clip.
+}  // namespace
+
 std::vector<char> planted_frames(const Trajectory& t, int foot, std::span<const Vec3> points_body,
                                  const FloorFitLimits& limits) {
   const int n = t.frame_count();
@@ -45,6 +45,8 @@ std::vector<char> planted_frames(const Trajectory& t, int foot, std::span<const 
   }
   return planted;
 }
+
+namespace {
 
 struct Plane {
   Vec3 normal = Vec3(0, 0, 1);

@@ -16,6 +16,7 @@
 //     refitted twice without the corners farther than `outlier` from it
 //     (a heel that rises while the toe stays down).
 #include <span>
+#include <vector>
 
 #include "control/trajectory.hpp"
 #include "model/collision_geometry.hpp"
@@ -29,6 +30,12 @@ struct FloorFitLimits {
   double outlier_m = 0.02;
   int min_samples = 2;  // stances (with the level prior, two determine a plane); fewer: FloorFit::fitted = false
 };
+
+// Frames (one flag each) where the points of `foot` given in its frame are
+// all still and low: slower than planted_speed_m_s, and within
+// planted_band_m of their low height over the clip (its 5th percentile).
+std::vector<char> planted_frames(const Trajectory& trajectory, int foot, std::span<const Vec3> points_body,
+                                 const FloorFitLimits& limits);
 
 // The sole direction of each foot (for collision_geometry), from the
 // desired motion on the model it was captured for.

@@ -4,7 +4,9 @@
 // prepared and shared by every tracker of it (docs/contacts.md).
 #include <vector>
 
+#include "control/foot_plants.hpp"
 #include "model/collision_geometry.hpp"
+#include "pdtrack/state.hpp"
 #include "physics/self_collision.hpp"
 #include "pdtrack/contact.hpp"
 
@@ -19,6 +21,11 @@ struct ContactModel {
   std::vector<CollisionGeometry> desired_geometry;  // the same for the trajectory's model (scale 1)
   SelfCollisionTable self_collision;
   FloorFit floor;                                // under the desired motion's planted soles
+  // ContactSettings::plant_feet: the desired configurations with the feet
+  // planted (the trajectory's frames, cleaned), and what that changed.
+  // Empty without it.
+  std::vector<State> planted_motion;
+  FootPlantReport plants;
 };
 
 // `simulated` tracks `trajectory`, which was built on `original`; the rest
