@@ -29,6 +29,8 @@ enum class Action {
   toggle_skin,  // a rig's skinned mesh <-> the solids
   reset_camera,
   toggle_contact,        // contact mode on / off (rebuilds the tracker)
+  toggle_contact_aware,  // the contact-aware controller on / off (live)
+  toggle_plant_feet,     // contact mode's planted feet on / off (rebuilds the tracker)
   throw_ball,            // at the centre of the view, at the panel's speed
   drop_box,              // above the character's shoulders
   clear_props,

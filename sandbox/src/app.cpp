@@ -185,6 +185,11 @@ void App::perform(const Command& command) {
       sim_->set_contact(!sim_->settings().contact);
       character_changed();
       break;
+    case Action::toggle_contact_aware: sim_->set_contact_aware(!sim_->settings().tracker.contact.aware); break;
+    case Action::toggle_plant_feet:
+      sim_->set_plant_feet(!sim_->settings().plant_feet);
+      character_changed();  // a new tracker, as for contact mode
+      break;
     case Action::throw_ball:
       // At the point the camera looks at: the centre of the view (of the
       // part the panel leaves free).
@@ -329,7 +334,7 @@ void App::print_status(const std::string& event) const {
   std::printf("frame %lld key %s method %s clip_time %.2f scale %.2f beta %.2f kp %.0f paused %d ticks %lld linear_cm %.3f "
               "contact %d props %d floor_z %.4f penetration_mm %.3f root_force_pct %.3f skin %d "
               "state %s root %s root_force_budget %.2f root_moment_budget %.2f muscles %.2f knockdowns %d shapes %d clips %d clip %d "
-              "getups %d lifts %d\n",
+              "getups %d lifts %d aware %d plant_feet %d\n",
               frame_, event.c_str(), reported_method(*sim_).c_str(), sim_->clip_time_s(), sim_->settings().scale,
               sim_->settings().tracker.error.beta, sim_->settings().tracker.gains.kp, view_.paused ? 1 : 0, sim_->ticks(),
               sim_->errors().latest(ErrorMonitor::linear_all), sim_->tracker().contact_mode() ? 1 : 0,
@@ -339,7 +344,8 @@ void App::print_status(const std::string& event) const {
               pdtrack::to_string(sim_->state()), root_mode_name(root.mode), root.max_force, root.max_moment,
               sim_->mean_muscle_strength(), sim_->tracker().status().knockdowns,
               view_.collision_shapes && sim_->tracker().motion().contact_model() ? 1 : 0, int(clips_.size()), current_clip_,
-              sim_->tracker().status().getups, sim_->tracker().status().lifts);
+              sim_->tracker().status().getups, sim_->tracker().status().lifts,
+              sim_->settings().tracker.contact.aware ? 1 : 0, sim_->tracker().motion().options().contact.plant_feet ? 1 : 0);
   std::fflush(stdout);
 }
 

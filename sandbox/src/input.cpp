@@ -27,6 +27,8 @@ std::span<const KeyBinding> key_bindings() {
       {GLFW_KEY_F12, Action::save_exr, "F12", "save the frame as OpenEXR (colour + depth)"},
       {GLFW_KEY_T, Action::toggle_targets, "T", "show Linear Compensation targets z_i, theta'_i"},
       {GLFW_KEY_C, Action::toggle_contact, "C", "contact mode on / off (off: the paper's isolated character)"},
+      {GLFW_KEY_A, Action::toggle_contact_aware, "A", "contact-aware controller on / off (the ground carries the body)"},
+      {GLFW_KEY_F, Action::toggle_plant_feet, "F", "planted feet on / off (the desired feet held on the floor)"},
       {GLFW_KEY_B, Action::throw_ball, "B", "throw a ball from the camera at the centre of the view"},
       {GLFW_KEY_X, Action::drop_box, "X", "drop a box on the character"},
       {GLFW_KEY_K, Action::clear_props, "K", "remove the balls and boxes"},

@@ -36,6 +36,10 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--drags", o.drags, "scripted right drags X0:Y0-X1:Y1@FRAME,...: throw a ball at X0:Y0, 0.1 m/s per pixel");
   bool isolated = false;
   app.add_flag("--isolated", isolated, "the paper's isolated character: no collision shapes, no fitted floor (C toggles)");
+  app.add_flag("--contact-aware", tracker.contact.aware,
+               "the contact-aware controller: the ground carries the body, the root the residual (A toggles)");
+  app.add_flag("--plant-feet", o.simulation.plant_feet,
+               "contact mode: the desired feet held still and flat on the floor while planted (F toggles)");
   app.add_flag("--contacts", o.show_contacts, "show contact points and normals (O)");
   app.add_flag("--shapes", o.show_collision_shapes, "draw the simulated character's collision shapes (L)");
   app.add_flag("--contacts-tab", o.contacts_tab, "open the panel on its contacts tab (floor, props, contact measures)");

@@ -43,6 +43,7 @@ void Simulation::build(int frame) {
   options.scale = settings_.scale;
   options.gravity_world_m_s2 = gravity_world_m_s2_;
   options.contact.enabled = settings_.contact;
+  options.contact.plant_feet = settings_.plant_feet;
   const auto prepared = pdtrack::prepare_motion(motion_, options);
   // The ground before the tracker, whose restart lifts the character clear
   // of it (the longer legs at x1.1 reach lower). In isolation the character
@@ -146,6 +147,19 @@ void Simulation::set_contact(bool contact) {
   if (settings_.contact == contact) return;
   settings_.contact = contact;
   build(tracker_->frame());  // shapes (or none) and the ground, at the same clip time
+}
+
+void Simulation::set_plant_feet(bool plant_feet) {
+  if (settings_.plant_feet == plant_feet) return;
+  settings_.plant_feet = plant_feet;
+  build(tracker_->frame());  // the cleaned desired motion (or the capture), at the same clip time
+}
+
+void Simulation::set_contact_aware(bool aware) {
+  if (settings_.tracker.contact.aware == aware) return;  // nothing changes: the running measures go on
+  settings_.tracker.contact.aware = aware;
+  tracker_->set_settings(settings_.tracker);
+  reset_measures();  // the root force is the controller's
 }
 
 void Simulation::set_root(pdtrack::RootStrength root) {

@@ -50,6 +50,10 @@ struct SimulationSettings {
   // wants it; off is the paper's isolated character (no shapes; a ground at
   // z = 0 then catches the props only).
   bool contact = true;
+  // Contact mode: the desired motion's planted feet held still and flat on
+  // the floor (ContactSettings::plant_feet; docs/contact-control.md,
+  // "Planted feet"). Off, as the library's default.
+  bool plant_feet = false;
 };
 
 // A prop the sandbox added, with its poses at the start and the end of the
@@ -104,8 +108,13 @@ class Simulation {
   void set_reference(pdtrack::ReferenceFrame frame);
   void set_kp(double kp);
   void set_scale(double scale);
-  // Contact mode on or off: rebuilds the tracker at the same clip frame.
+  // Contact mode on or off, and its planted feet: each rebuilds the
+  // tracker at the same clip frame.
   void set_contact(bool contact);
+  void set_plant_feet(bool plant_feet);
+  // The contact-aware controller (TrackerSettings::contact.aware; live, in
+  // contact mode only: docs/contact-control.md).
+  void set_contact_aware(bool aware);
   // Root and muscle strength (TrackerSettings::root, ::muscles; live, kept
   // through rebuilds; docs/recovery.md). Budgets are clamped to [0, 5]
   // (fractions of the body weight), strengths to [0, 1].

@@ -243,6 +243,9 @@ PanelOutput UiPanel::draw(const Simulation& sim, const ViewToggles& view, const 
   ImGui::Text("(now %.2f)", sim.settings().scale);
   ImGui::SameLine();
   toggle_box("contact mode (C)", sim.settings().contact, Action::toggle_contact, commands);
+  toggle_box("contact-aware (A)", sim.settings().tracker.contact.aware, Action::toggle_contact_aware, commands);
+  ImGui::SameLine();
+  toggle_box("planted feet (F)", sim.settings().plant_feet, Action::toggle_plant_feet, commands);
   float impulse = view.push_impulse_ns;
   if (ImGui::SliderFloat("push (N s)", &impulse, 0.0f, 200.0f, "%.0f")) commands.push_back({Action::set_push_impulse, impulse});
 

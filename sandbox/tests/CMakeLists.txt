@@ -119,6 +119,18 @@ add_test(NAME sandbox_settings_from_options
   COMMAND ${_run} settings --frames 3 ${_window} --hide-panel --method world --scale 1.1 --beta 0.3 --kp 400 --isolated --keys "q@1"
           --expect-status "grep -q ^frame.1.key.q.method.world.clip_time.[0-9.]*.scale.1.10.beta.0.30.kp.400.paused.0.*contact.0 @LOG@")
 
+# The contact-aware controller and the planted feet (docs/contact-control.md)
+# from the command line, and by their keys live: A at frame 20, F at 40
+# (which rebuilds the tracker on the cleaned motion). Before them both off.
+add_test(NAME sandbox_contact_aware_and_planted_feet_from_options
+  COMMAND ${_run} aware_options --frames 3 ${_window} --hide-panel --contact-aware --plant-feet --keys "q@1"
+          --expect-status "grep -q ^frame.1.key.q.method.*contact.1.*aware.1.plant_feet.1$ @LOG@")
+add_test(NAME sandbox_contact_aware_and_planted_feet_keys
+  COMMAND ${_run} aware_keys --frames 60 ${_window} --hide-panel --keys "q@10,a@20,f@40"
+          --expect-status "grep -q ^frame.10.key.q.*aware.0.plant_feet.0$ @LOG@"
+          --expect-status "grep -q ^frame.20.key.a.*aware.1.plant_feet.0$ @LOG@"
+          --expect-status "grep -q ^frame.40.key.f.*aware.1.plant_feet.1$ @LOG@")
+
 # A number that is not one is refused by name before any window opens
 # (pdtrack::cli11::refuse_non_finite_numbers): CLI11's range checks let NaN
 # through, and a ball thrown at NaN m/s would have put NaN into Bullet.
