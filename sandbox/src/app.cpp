@@ -345,7 +345,7 @@ void App::print_status(const std::string& event) const {
               sim_->mean_muscle_strength(), sim_->tracker().status().knockdowns,
               view_.collision_shapes && sim_->tracker().motion().contact_model() ? 1 : 0, int(clips_.size()), current_clip_,
               sim_->tracker().status().getups, sim_->tracker().status().lifts,
-              sim_->settings().tracker.contact.aware ? 1 : 0, sim_->tracker().motion().options().contact.plant_feet ? 1 : 0);
+              sim_->tracker().settings().contact.aware ? 1 : 0, sim_->tracker().motion().options().contact.plant_feet ? 1 : 0);
   std::fflush(stdout);
 }
 
