@@ -13,9 +13,12 @@
 
 #include "bench_support.hpp"
 #include "control/contact_distribution.hpp"
+#include "control/foot_plants.hpp"
+#include "control/trajectory.hpp"
 #include "dynamics/contact_inertia.hpp"
 #include "dynamics/kinematics.hpp"
 #include "pdtrack/tracker.hpp"
+#include "tracker/contact_model.hpp"
 
 namespace pdtrack::bench {
 namespace {
@@ -169,6 +172,32 @@ void BM_ContactCrowdThatTouches(benchmark::State& st) {
   st.counters["contacts_between"] = static_cast<double>(contacts);
 }
 BENCHMARK(BM_ContactCrowdThatTouches)->Unit(benchmark::kMillisecond);
+
+// Preparing a 4 s clip for contact mode (the floor fit, the shapes, the
+// self-collision scan), without (0) and with (1) its planted feet cleaned
+// up (ContactSettings::plant_feet): once per clip, shared by its trackers.
+void BM_PrepareContactMotion(benchmark::State& st) {
+  const RetargetedMotion m = placed_clip(0, Vec3(0.0));
+  TrackedMotionOptions o;
+  o.contact.enabled = true;
+  o.contact.plant_feet = st.range(0) == 1;
+  for (auto _ : st) benchmark::DoNotOptimize(prepare_motion(m, o));
+  st.counters["frames"] = static_cast<double>(m.frames.size());
+}
+BENCHMARK(BM_PrepareContactMotion)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The clean-up alone (control/foot_plants.hpp) on the same clip.
+void BM_PlantFeet(benchmark::State& st) {
+  const RetargetedMotion m = placed_clip(0, Vec3(0.0));
+  TrackedMotionOptions o;
+  o.contact.enabled = true;
+  const auto prepared = prepare_motion(m, o);
+  const ContactModel& c = *prepared->contact_model();
+  for (auto _ : st)
+    benchmark::DoNotOptimize(plant_feet(prepared->trajectory_model(), prepared->trajectory(), c.desired_geometry, c.floor));
+  st.counters["frames"] = static_cast<double>(prepared->frame_count());
+}
+BENCHMARK(BM_PlantFeet)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pdtrack::bench
