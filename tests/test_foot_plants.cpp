@@ -114,7 +114,7 @@ TEST(FootPlants, EveryStanceOfAWalkStandsStillAndFlatOnTheFloorAndNoSoleGoesBelo
   EXPECT_GT(after.deepest_m, -0.001) << report.describe();
   // As smooth as a capture: measured 308 rad/s^2 (a knee near straight as a
   // stance ends) against the capture's 129; a hard clamp of the reach
-  // there instead of the softened one snapped the knee at 1640.
+  // there instead of the softened one snaps the knee (1640 in a first version).
   const double peak = peak_joint_acceleration(planted.trajectory());
   const double capture_peak = peak_joint_acceleration(capture.trajectory());
   std::printf("peak joint acceleration: capture %.0f, cleaned %.0f rad/s^2\n", capture_peak, peak);
