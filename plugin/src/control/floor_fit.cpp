@@ -6,20 +6,12 @@
 #include <numbers>
 #include <vector>
 
+#include "dynamics/kinematics.hpp"
 #include "math/cholesky.hpp"
 #include "math/quantile.hpp"
 #include "pdtrack/human.hpp"
 
 namespace pdtrack {
-namespace {
-
-constexpr int feet[2] = {left_foot, right_foot};
-
-Vec3 point_velocity(const BodyPose& pose, const BodyVelocity& v, const Vec3& p_world) {
-  return v.origin_velocity_world + glm::cross(v.omega_world, p_world - pose.origin_world_m);
-}
-
-}  // namespace
 
 std::vector<char> planted_frames(const Trajectory& t, int foot, std::span<const Vec3> points_body,
                                  const FloorFitLimits& limits) {
@@ -47,6 +39,8 @@ std::vector<char> planted_frames(const Trajectory& t, int foot, std::span<const 
 }
 
 namespace {
+
+constexpr int feet[2] = {left_foot, right_foot};
 
 struct Plane {
   Vec3 normal = Vec3(0, 0, 1);

@@ -66,8 +66,7 @@ std::vector<Stance> stances_of(const Trajectory& t, int side, const CollisionGeo
         const TrajectorySample s = t.sample(f);
         const BodyPose& pose = s.poses[static_cast<size_t>(foot)];
         const BodyVelocity& v = s.velocities[static_cast<size_t>(foot)];
-        const Vec3 arm = world_point(pose, sole_centre_body(g)) - pose.origin_world_m;
-        const double speed = glm::length(v.origin_velocity_world + glm::cross(v.omega_world, arm));
+        const double speed = glm::length(point_velocity(pose, v, world_point(pose, sole_centre_body(g))));
         if (speed < slowest) slowest = speed, still = f;
       }
       stances.push_back({a, b, flat_on_floor(t.sample(still).poses[static_cast<size_t>(foot)], g, floor)});

@@ -21,16 +21,17 @@ struct ContactModel {
   std::vector<CollisionGeometry> desired_geometry;  // the same for the trajectory's model (scale 1)
   SelfCollisionTable self_collision;
   FloorFit floor;                                // under the desired motion's planted soles
-  // ContactSettings::plant_feet: the desired configurations with the feet
-  // planted (the trajectory's frames, cleaned), and what that changed.
-  // Empty without it.
-  std::vector<State> planted_motion;
-  FootPlantReport plants;
+  FootPlantReport plants;  // ContactSettings::plant_feet: what the clean-up changed (zeros without it)
 };
 
 // `simulated` tracks `trajectory`, which was built on `original`; the rest
 // pose is `skeleton`'s at `scale`.
+// With settings.plant_feet, `planted_motion` gets the trajectory's
+// configurations with the feet planted (control/foot_plants.hpp), the
+// motion to track; the self-collision scan runs over them. Without it, it
+// is left empty.
 ContactModel make_contact_model(const Model& original, const Model& simulated, const Trajectory& trajectory,
-                                const Skeleton& skeleton, double scale, const ContactSettings& settings);
+                                const Skeleton& skeleton, double scale, const ContactSettings& settings,
+                                std::vector<State>& planted_motion);
 
 }  // namespace pdtrack

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "dynamics/kinematics.hpp"
+
 namespace pdtrack {
 namespace {
 
@@ -58,8 +60,7 @@ void select_standing_soles(const Measurement& measured, std::span<const BodyPose
     const BodyVelocity& v = measured.velocities[static_cast<size_t>(body)];
     Vec3 centre(0.0);
     for (const Vec3& corner : shape.sole_m) centre += 0.25 * world_point(pose, corner);
-    if (glm::length(v.origin_velocity_world + glm::cross(v.omega_world, centre - pose.origin_world_m)) > control.still_m_s)
-      continue;
+    if (glm::length(point_velocity(pose, v, centre)) > control.still_m_s) continue;
     // Where the ground can push now: a plan elsewhere (the sole's corners,
     // the ankle) asks for a centre of pressure the contact cannot deliver.
     for (int k = 0, taken = 0; k < plan.found && taken < max_points_per_body; ++k) {

@@ -42,13 +42,12 @@ TrackedMotion::TrackedMotion(const RetargetedMotion& motion, const TrackedMotion
           Trajectory(original_, motion.frames, motion.rate_hz, options.differences))),
       same_dimensions_(same_offsets(original_, simulated_)) {
   if (!options.contact.enabled) return;
-  auto contact = std::make_unique<ContactModel>(
-      make_contact_model(original_, simulated_, trajectory(), motion.skeleton, options.scale, options.contact));
-  if (!contact->planted_motion.empty())  // the motion tracked is the cleaned one; the floor was fitted to the capture
+  std::vector<State> planted;
+  contact_ = std::make_unique<const ContactModel>(make_contact_model(
+      original_, simulated_, trajectory(), motion.skeleton, options.scale, options.contact, planted));
+  if (!planted.empty())  // the motion tracked is the cleaned one; the floor was fitted to the capture
     desired_ = std::make_shared<const DesiredMotion>(
-        Trajectory(original_, std::move(contact->planted_motion), motion.rate_hz, options.differences));
-  contact->planted_motion.clear();
-  contact_ = std::move(contact);
+        Trajectory(original_, std::move(planted), motion.rate_hz, options.differences));
 }
 
 FloorFit TrackedMotion::floor() const { return contact_ ? contact_->floor : FloorFit{}; }
